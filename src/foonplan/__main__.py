@@ -1,0 +1,3 @@
+from foonplan.cli import main
+
+main()

@@ -1,0 +1,41 @@
+"""Fixtures shared by every test module."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+from foonplan.kb.layout import DATA_ENV, DataLayout
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def _shared_data_dir() -> Path | None:
+    configured = os.environ.get(DATA_ENV)
+    if configured:
+        return Path(configured).resolve()
+    beside = REPO.parent / "shared" / "data"
+    return beside if beside.is_dir() else None
+
+
+@pytest.fixture(autouse=True)
+def isolated_cache(tmp_path_factory: pytest.TempPathFactory, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """Every test gets a session-wide private cache dir: no test reads a user's real cache."""
+    cache = tmp_path_factory.getbasetemp() / "foonplan-cache"
+    monkeypatch.setenv("FOONPLAN_CACHE_DIR", str(cache))
+    return cache
+
+
+@pytest.fixture(scope="session")
+def shared_data() -> DataLayout:
+    """The real data (../shared/data or $FOONPLAN_DATA). Missing data fails the test, loudly: never a skip."""
+    root = _shared_data_dir()
+    if root is None or not DataLayout(root).has_subgraphs():
+        pytest.fail(
+            f"the shared FOON data is missing (looked at ${DATA_ENV}={os.environ.get(DATA_ENV)!r} and "
+            f"{REPO.parent / 'shared' / 'data'}); run the tests with {DATA_ENV}=../shared/data",
+            pytrace=False,
+        )
+    return DataLayout(root)
