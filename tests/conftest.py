@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -20,12 +21,9 @@ def _shared_data_dir() -> Path | None:
     return beside if beside.is_dir() else None
 
 
-@pytest.fixture(autouse=True)
-def isolated_cache(tmp_path_factory: pytest.TempPathFactory, monkeypatch: pytest.MonkeyPatch) -> Path:
-    """Every test gets a session-wide private cache dir: no test reads a user's real cache."""
-    cache = tmp_path_factory.getbasetemp() / "foonplan-cache"
-    monkeypatch.setenv("FOONPLAN_CACHE_DIR", str(cache))
-    return cache
+def pytest_configure(config: pytest.Config) -> None:
+    """A private cache dir for the whole run, set before any fixture: no test reads a user's real cache."""
+    os.environ["FOONPLAN_CACHE_DIR"] = tempfile.mkdtemp(prefix="foonplan-test-cache-")
 
 
 @pytest.fixture(scope="session")

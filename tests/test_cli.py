@@ -84,3 +84,63 @@ def test_show(tmp_path: Path) -> None:
     assert "[cutting board]" in result.stdout and "slice" in result.stdout  # brackets are not eaten as markup
     listing = json.loads(runner.invoke(app, ["show", str(source), "--json"]).stdout)
     assert listing["depends_on"] == [[], [0]] and len(listing["units"]) == 2
+
+
+def test_retrieve_json_on_the_knowledge_base(shared_data: DataLayout) -> None:
+    result = runner.invoke(app, ["retrieve", "--goal", "greek salad", "--data", str(shared_data.root), "--json"])
+    assert result.exit_code == 0, result.output
+    payload = json.loads(result.stdout)
+    tree = payload["trees"][0]
+    assert payload["reachable"] and payload["proven_optimal"] and tree["cost"] > 0
+    assert len(tree["units"]) == len(tree["order"]) == len(tree["depends_on"])
+    assert all(dep < step for step, deps in enumerate(tree["depends_on"]) for dep in deps)
+
+
+def test_retrieve_k_and_robot_profile(shared_data: DataLayout) -> None:
+    args = ["retrieve", "--goal", "garlic rice", "--data", str(shared_data.root), "--k", "3", "--json"]
+    data_costs = json.loads(runner.invoke(app, args).stdout)
+    assert len(data_costs["trees"]) == 3
+    assert [t["cost"] for t in data_costs["trees"]] == sorted(t["cost"] for t in data_costs["trees"])
+    salad = ["retrieve", "--goal", "blood orange salad", "--data", str(shared_data.root), "--json"]
+    one_arm = json.loads(runner.invoke(app, [*salad, "--robot", "one-arm"]).stdout)
+    two_arms = json.loads(runner.invoke(app, [*salad, "--robot", "two-arms"]).stdout)
+    assert one_arm["cost_model"] == "one-arm" and one_arm["trees"][0]["cost"] > two_arms["trees"][0]["cost"]
+
+
+def test_retrieve_from_a_graph_file_unreachable_with_a_kitchen(tmp_path: Path) -> None:
+    graph = tmp_path / "salad.txt"
+    graph.write_text(SLICED_TOMATO.text)
+    kitchen = tmp_path / "kitchen.json"
+    kitchen.write_text(json.dumps({"objects": [{"label": "cutting board", "states": ["empty"]}]}))
+    ok = runner.invoke(app, ["retrieve", "--goal", "tomato", "--state", "sliced", "--graph", str(graph), "--json"])
+    assert ok.exit_code == 0 and len(json.loads(ok.stdout)["trees"][0]["units"]) == 2
+    blocked = runner.invoke(
+        app,
+        [
+            "retrieve",
+            "--goal",
+            "tomato",
+            "--state",
+            "sliced",
+            "--graph",
+            str(graph),
+            "--kitchen",
+            str(kitchen),
+            "--json",
+        ],
+    )
+    assert blocked.exit_code == 1
+    assert {m["label"] for m in json.loads(blocked.stdout)["missing"]} == {"tomato", "knife"}
+    text = runner.invoke(
+        app, ["retrieve", "--goal", "tomato", "--state", "sliced", "--graph", str(graph), "--kitchen", str(kitchen)]
+    )
+    assert "cannot be made" in text.stdout and "missing: knife" in text.stdout
+
+
+def test_retrieve_greedy_method(tmp_path: Path) -> None:
+    graph = tmp_path / "salad.txt"
+    graph.write_text(SLICED_TOMATO.text)
+    result = runner.invoke(
+        app, ["retrieve", "--goal", "tomato", "--state", "sliced", "--graph", str(graph), "--method", "greedy"]
+    )
+    assert result.exit_code == 0 and "greedy tree 1" in result.stdout

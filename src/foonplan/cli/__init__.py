@@ -14,6 +14,7 @@ from foonplan import __version__
 from foonplan.cli.common import errors
 from foonplan.cli.data_commands import data_app
 from foonplan.cli.kb_commands import kb_app
+from foonplan.cli.retrieve_command import retrieve
 from foonplan.cli.tree_commands import convert, show
 from foonplan.errors import FoonplanError
 
@@ -27,6 +28,7 @@ app.add_typer(kb_app, name="kb")
 app.add_typer(data_app, name="data")
 app.command("convert")(convert)
 app.command("show")(show)
+app.command("retrieve")(retrieve)
 
 
 def _version(value: bool) -> None:

@@ -9,6 +9,11 @@ from typing import Annotated, Any
 
 import typer
 from rich.console import Console
+from rich.markup import escape
+from rich.table import Table
+
+from foonplan.formats import encode_object, encode_unit
+from foonplan.model import ObjectNode, TaskTree
 
 console = Console()
 errors = Console(stderr=True)
@@ -25,3 +30,40 @@ JsonOption = Annotated[bool, typer.Option("--json", help="Print machine-readable
 def print_json(payload: Any) -> None:
     """JSON to stdout with nothing else on it, so scripts can pipe it."""
     sys.stdout.write(json.dumps(payload, indent=2, ensure_ascii=False, default=str) + "\n")
+
+
+def _objects(nodes: tuple[ObjectNode, ...]) -> str:
+    return "\n".join(("* " if node.in_motion else "  ") + escape(str(node)) for node in nodes)
+
+
+def tree_table(tree: TaskTree, title: str, costs: list[float] | None = None) -> Table:
+    """A task tree as a table: step, inputs (* = moved or used), motion, outputs, steps it waits for."""
+    table = Table(title=title, show_lines=True)
+    table.add_column("#", justify="right")
+    table.add_column("inputs (* = moved or used)")
+    table.add_column("motion", style="bold red")
+    if costs is not None:
+        table.add_column("cost", justify="right")
+    table.add_column("outputs")
+    table.add_column("after")
+    for index, (unit, deps) in enumerate(zip(tree.units, tree.dependencies, strict=True)):
+        row = [str(index + 1), _objects(unit.inputs), escape(unit.motion.label)]
+        if costs is not None:
+            row.append(f"{costs[index]:.2f}")
+        row += [_objects(unit.outputs), ", ".join(str(d + 1) for d in sorted(deps))]
+        table.add_row(*row)
+    return table
+
+
+def tree_json(tree: TaskTree, positions: list[int] | None = None) -> dict[str, Any]:
+    """A task tree for ``--json``: cost, goal, units in executable order, their dependencies."""
+    payload: dict[str, Any] = {
+        "cost": tree.cost,
+        "goal": encode_object(tree.goal) if tree.goal is not None else None,
+        "units": [encode_unit(unit) for unit in tree.units],
+        "depends_on": [sorted(deps) for deps in tree.dependencies],
+        "parallel_layers": [list(layer) for layer in tree.parallel_layers],
+    }
+    if positions is not None:
+        payload["order"] = positions
+    return payload

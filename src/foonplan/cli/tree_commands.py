@@ -7,11 +7,10 @@ from typing import Annotated
 
 import typer
 from rich.markup import escape
-from rich.table import Table
 
-from foonplan.cli.common import JsonOption, console, errors, print_json
+from foonplan.cli.common import JsonOption, console, errors, print_json, tree_table
 from foonplan.formats import TextDialect, encode_unit, read_tree, read_tree_lenient, write_tree
-from foonplan.model import ObjectNode, TaskTree
+from foonplan.model import TaskTree
 
 LenientOption = Annotated[
     bool, typer.Option("--lenient", help="Skip malformed units (reported on stderr) instead of failing.")
@@ -41,10 +40,6 @@ def convert(
     console.print(f"wrote {len(tree)} units to {target}")
 
 
-def _objects(nodes: tuple[ObjectNode, ...]) -> str:
-    return "\n".join(("* " if node.in_motion else "  ") + escape(str(node)) for node in nodes)
-
-
 def show(
     source: Annotated[Path, typer.Argument(help="A task tree or subgraph file.", exists=True, dir_okay=False)],
     lenient: LenientOption = False,
@@ -62,20 +57,7 @@ def show(
             }
         )
         return
-    table = Table(title=f"{tree.name or source.name}: {len(tree)} units", show_lines=True)
-    table.add_column("#", justify="right")
-    table.add_column("inputs (* = moved or used)")
-    table.add_column("motion", style="bold red")
-    table.add_column("outputs")
-    table.add_column("after")
-    for index, (unit, deps) in enumerate(zip(tree.units, tree.dependencies, strict=True), start=1):
-        table.add_row(
-            str(index),
-            _objects(unit.inputs),
-            escape(unit.motion.label),
-            _objects(unit.outputs),
-            ", ".join(str(d + 1) for d in sorted(deps)),
-        )
+    table = tree_table(tree, f"{tree.name or source.name}: {len(tree)} units")
     console.print(table)
     if tree.final_outputs:
         console.print("final outputs: " + "; ".join(str(node) for node in tree.final_outputs), highlight=False)

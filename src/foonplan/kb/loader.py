@@ -19,7 +19,7 @@ from foonplan.errors import FoonFormatError
 from foonplan.formats import parse_foon_json_string_lenient, parse_foon_text_string_lenient
 from foonplan.formats.foon_json import decode_object
 from foonplan.kb.layout import DataLayout, default_cache_dir, resolve_data_dir
-from foonplan.model import Foon, FunctionalUnit, ObjectNode, TaskTree, TextState
+from foonplan.model import Foon, FunctionalUnit, Motion, ObjectNode, Source, TaskTree, TextState
 
 logger = logging.getLogger(__name__)
 
@@ -135,8 +135,16 @@ def _input_files(layout: DataLayout, folder: Path, fmt: SubgraphFormat) -> list[
     return files
 
 
+def _model_fingerprint() -> str:
+    """The pickled layout of the model classes: a change to them misses every older cache."""
+    classes = (ObjectNode, TextState, FunctionalUnit, Motion, Source, TaskTree, Foon)
+    return ";".join(
+        f"{c.__name__}:{','.join(getattr(c, '__slots__', ()) or sorted(c.__annotations__))}" for c in classes
+    )
+
+
 def _digest(layout: DataLayout, files: list[Path], fmt: SubgraphFormat) -> str:
-    digest = hashlib.sha256(f"foonplan {__version__} schema {_CACHE_SCHEMA} {fmt}\n".encode())
+    digest = hashlib.sha256(f"foonplan {__version__} schema {_CACHE_SCHEMA} {_model_fingerprint()} {fmt}\n".encode())
     for path in files:
         digest.update(str(path.relative_to(layout.root)).encode() + b"\0")
         digest.update(hashlib.sha256(path.read_bytes()).digest())
@@ -176,7 +184,7 @@ def load_knowledge_base(
         try:
             with cache_path.open("rb") as stream:
                 cached = pickle.load(stream)
-        except (OSError, pickle.UnpicklingError, EOFError, AttributeError, ImportError) as error:
+        except (OSError, pickle.UnpicklingError, EOFError, AttributeError, ImportError, ValueError, TypeError) as error:
             logger.warning("ignoring unreadable knowledge-base cache %s: %s", cache_path, error)
         else:
             if isinstance(cached, KnowledgeBase) and cached.digest == digest:

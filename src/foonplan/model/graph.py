@@ -7,6 +7,8 @@ from collections.abc import Iterable, Iterator, Sequence
 from foonplan.model.objects import ObjectNode
 from foonplan.model.units import FunctionalUnit, Source
 
+_NONE: tuple[int, ...] = ()
+
 
 class Foon:
     """A functional object-oriented network: functional units, deduplicated, with provenance.
@@ -102,9 +104,13 @@ class Foon:
         """The units in the order they were first added (a read-only view)."""
         return tuple(self._units)
 
-    def objects(self) -> set[ObjectNode]:
-        """Every object that is an input or an output of some unit."""
-        return set(self._producers) | set(self._consumers)
+    def objects(self) -> list[ObjectNode]:
+        """Every object that is an input or an output of some unit, in order of first appearance."""
+        seen: dict[ObjectNode, None] = {}
+        for unit in self._units:
+            seen.update(dict.fromkeys(unit.inputs))
+            seen.update(dict.fromkeys(unit.outputs))
+        return list(seen)
 
     def producers(self, node: ObjectNode) -> tuple[FunctionalUnit, ...]:
         """Units that have ``node`` among their outputs, in insertion order."""
@@ -113,6 +119,18 @@ class Foon:
     def consumers(self, node: ObjectNode) -> tuple[FunctionalUnit, ...]:
         """Units that have ``node`` among their inputs, in insertion order."""
         return tuple(self._units[i] for i in self._consumers.get(node, ()))
+
+    def unit_at(self, position: int) -> FunctionalUnit:
+        """The unit at ``position`` in :attr:`units` (without copying the list)."""
+        return self._units[position]
+
+    def producer_indices(self, node: ObjectNode) -> Sequence[int]:
+        """Positions in :attr:`units` of the units producing ``node``: a live, read-only view (no copy)."""
+        return self._producers.get(node, _NONE)
+
+    def consumer_indices(self, node: ObjectNode) -> Sequence[int]:
+        """Positions in :attr:`units` of the units consuming ``node``: a live, read-only view (no copy)."""
+        return self._consumers.get(node, _NONE)
 
     def is_produced(self, node: ObjectNode) -> bool:
         return node in self._producers
@@ -155,4 +173,5 @@ class Foon:
 
     def __repr__(self) -> str:
         name = f" {self.name!r}" if self.name else ""
-        return f"<Foon{name}: {len(self._units)} units, {len(self.objects())} objects>"
+        objects = len(set(self._producers) | set(self._consumers))
+        return f"<Foon{name}: {len(self._units)} units, {objects} objects>"

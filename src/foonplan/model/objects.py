@@ -33,6 +33,9 @@ def _restore(cls: type[FastPickle], state: tuple[object, ...]) -> FastPickle:
     restored = object.__new__(cls)
     for name, value in zip(cls.__slots__, state, strict=True):
         object.__setattr__(restored, name, value)
+    if "_hash" in cls.__slots__:
+        # String hashes differ between processes: a cached hash is recomputed, never unpickled.
+        object.__setattr__(restored, "_hash", hash(restored._key))  # type: ignore[attr-defined]
     return restored
 
 
@@ -48,7 +51,7 @@ class FastPickle:
     __slots__: tuple[str, ...] = ()
 
     def __reduce__(self) -> tuple[object, ...]:
-        state = tuple(getattr(self, name) for name in self.__slots__)
+        state = tuple(getattr(self, name) if name != "_hash" else 0 for name in self.__slots__)
         return (_restore, (type(self), state))
 
 
@@ -123,6 +126,7 @@ class ObjectNode(FastPickle):
     category: int | None = field(default=None, compare=False)
     text_states: tuple[TextState, ...] | None = field(default=None, compare=False)
     _key: ObjectKey = field(init=False, repr=False, compare=False)
+    _hash: int = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         check_name(self.label, "object label")
@@ -162,11 +166,9 @@ class ObjectNode(FastPickle):
                     "pass text_states=None when changing those fields",
                     code="model.text-states-mismatch",
                 )
-        object.__setattr__(
-            self,
-            "_key",
-            (self.label, tuple(sorted(states)), tuple(sorted(ingredients)), self.container),
-        )
+        key = (self.label, tuple(sorted(states)), tuple(sorted(ingredients)), self.container)
+        object.__setattr__(self, "_key", key)
+        object.__setattr__(self, "_hash", hash(key))
 
     @classmethod
     def from_text_states(
@@ -220,7 +222,7 @@ class ObjectNode(FastPickle):
         return self._key == other._key
 
     def __hash__(self) -> int:
-        return hash(self._key)
+        return self._hash
 
     def __str__(self) -> str:
         text = self.label

@@ -95,6 +95,7 @@ class FunctionalUnit(FastPickle):
     outputs: tuple[ObjectNode, ...]
     source: Source | None = field(default=None, compare=False)
     _key: UnitKey = field(init=False, repr=False, compare=False)
+    _hash: int = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if isinstance(self.motion, str):
@@ -124,6 +125,7 @@ class FunctionalUnit(FastPickle):
             tuple(sorted({node.key for node in self.outputs}, key=_sortable)),
         )
         object.__setattr__(self, "_key", key)
+        object.__setattr__(self, "_hash", hash(key))
 
     @property
     def key(self) -> UnitKey:
@@ -136,7 +138,7 @@ class FunctionalUnit(FastPickle):
         return self._key == other._key
 
     def __hash__(self) -> int:
-        return hash(self._key)
+        return self._hash
 
     def __str__(self) -> str:
         ins = "; ".join(str(node) for node in self.inputs)

@@ -159,6 +159,7 @@ class NameNormaliser:
         self.singularise = singularise
         self._inflect = inflect.engine()
         self._cache: dict[str, str] = {}
+        self._key_cache: dict[str, str] = {}
 
     def with_aliases(self, aliases: AliasTable) -> NameNormaliser:
         """A normaliser with ``aliases`` added to (and overriding) this one's."""
@@ -183,7 +184,10 @@ class NameNormaliser:
 
     def key(self, label: str) -> str:
         """Space- and hyphen-insensitive key of the normal form: equal keys mean the same name."""
-        return space_insensitive_key(self.normalise(label))
+        found = self._key_cache.get(label)
+        if found is None:
+            found = self._key_cache[label] = space_insensitive_key(self.normalise(label))
+        return found
 
     def keys(self, label: str) -> frozenset[str]:
         """Every key ``label`` is known by: of its normal form, and of its spelling before the singular.
