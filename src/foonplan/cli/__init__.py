@@ -14,6 +14,7 @@ from foonplan import __version__
 from foonplan.cli.common import errors
 from foonplan.cli.data_commands import data_app
 from foonplan.cli.kb_commands import kb_app
+from foonplan.cli.pipeline_commands import eval_app, merge, progress, replay, validate
 from foonplan.cli.retrieve_command import retrieve
 from foonplan.cli.tree_commands import convert, show
 from foonplan.errors import FoonplanError
@@ -29,6 +30,11 @@ app.add_typer(data_app, name="data")
 app.command("convert")(convert)
 app.command("show")(show)
 app.command("retrieve")(retrieve)
+app.command("validate")(validate)
+app.command("merge")(merge)
+app.command("replay")(replay)
+app.command("progress")(progress)
+app.add_typer(eval_app, name="eval")
 
 
 def _version(value: bool) -> None:

@@ -20,7 +20,7 @@ from foonplan.search.costs import (
     robot_profile,
     uniform_costs,
 )
-from foonplan.search.goals import GoalPattern, match_goal_objects
+from foonplan.search.goals import AnyOf, GoalPattern, match_goal_objects
 from foonplan.search.graph import LocalGraph, SearchGraph, compile_search_graph, first_unexecutable_step
 from foonplan.search.greedy import retrieve_greedy_tree
 from foonplan.search.kitchen import Kitchen, kitchen_from_data, load_kitchen, recipe_kitchen, starting_objects
@@ -36,6 +36,7 @@ __all__ = [
     "DEFAULT_MAX_EXPANSIONS",
     "METHODS",
     "ROBOT_PROFILES",
+    "AnyOf",
     "CostLookup",
     "CostModel",
     "GoalPattern",

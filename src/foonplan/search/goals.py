@@ -75,6 +75,33 @@ class GoalPattern:
         return text
 
 
+@dataclass(frozen=True)
+class AnyOf(GoalPattern):
+    """A goal met by any of some exact objects (e.g. the dish as each LLM sample ended it).
+
+    ``label`` is the first object's; matching is by object equality, not by pattern.
+    """
+
+    objects: tuple[ObjectNode, ...] = ()
+
+    @classmethod
+    def of(cls, objects: Iterable[ObjectNode]) -> AnyOf:
+        nodes = tuple(dict.fromkeys(objects))
+        if not nodes:
+            raise SearchError("AnyOf needs at least one object")
+        return cls(nodes[0].label, objects=nodes)
+
+    def matches(self, node: ObjectNode) -> bool:
+        return node in self.objects
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        return tuple(dict.fromkeys(n.label for n in self.objects))
+
+    def __str__(self) -> str:
+        return " | ".join(str(n) for n in self.objects)
+
+
 def as_goal(goal: GoalPattern | ObjectNode | str, normaliser: NameNormaliser | None = None) -> GoalPattern:
     if isinstance(goal, GoalPattern):
         return goal

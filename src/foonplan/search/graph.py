@@ -90,7 +90,7 @@ class SearchGraph:
         says so) an object no unit makes."""
         known = self._available.get(node)
         if known is None:
-            known = self.kitchen.has(node) or (self.kitchen.leaves_available and not self.foon.is_produced(node))
+            known = self.kitchen.has(node) or (self.kitchen.leaf_available(node) and not self.foon.is_produced(node))
             self._available[node] = known
         return known
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -33,7 +33,10 @@ class Kitchen:
     label, same states, same ingredients, same container), or when it is a utensil (a label in
     ``utensils``, not in ``missing_utensils``) holding no ingredients (an empty bowl, a knife: a bowl
     of salt is something to make), or, when ``leaves_available`` is set, when no unit of the graph
-    produces it.
+    produces it and it holds at most ``leaf_max_ingredients`` ingredients (no limit when None). An
+    LLM tree that forgets a step leaves a mixture ("a bowl of banana, milk and yogurt") that nothing
+    makes; with a limit of 1 such a leaf is not taken as given, while an item in its packaging
+    ("a carton of cream") still is.
 
     Examples
     --------
@@ -47,6 +50,7 @@ class Kitchen:
     missing_utensils: frozenset[str] = frozenset()
     leaves_available: bool = True
     normaliser: NameNormaliser = field(default_factory=NameNormaliser, compare=False, repr=False)
+    leaf_max_ingredients: int | None = None
     _keys: frozenset[ObjectMatchKey] = field(init=False, repr=False, compare=False)
     _label_keys: frozenset[str] = field(init=False, repr=False, compare=False)
     _utensil_keys: frozenset[str] = field(init=False, repr=False, compare=False)
@@ -67,11 +71,15 @@ class Kitchen:
             return True
         return label in self._label_keys and _match_key(node, self.normaliser) in self._keys
 
+    def leaf_available(self, node: ObjectNode) -> bool:
+        """Whether ``node``, if no unit makes it, counts as available."""
+        if not self.leaves_available:
+            return False
+        return self.leaf_max_ingredients is None or len(node.ingredients) <= self.leaf_max_ingredients
+
     def with_objects(self, extra: Iterable[ObjectNode]) -> Kitchen:
-        """This kitchen with more objects available."""
-        return Kitchen(
-            (*self.objects, *extra), self.utensils, self.missing_utensils, self.leaves_available, self.normaliser
-        )
+        """This kitchen with more objects available (duplicates dropped)."""
+        return replace(self, objects=tuple(dict.fromkeys((*self.objects, *extra))))
 
 
 def kitchen_from_data(data: Any, *, source: str = "<data>", utensils: Iterable[str] = ()) -> Kitchen:

@@ -8,13 +8,15 @@ from collections.abc import Iterable
 
 from foonplan.errors import SearchError
 from foonplan.model import ObjectNode, TaskTree
-from foonplan.search.goals import GoalPattern, match_goal_objects
+from foonplan.search.goals import AnyOf, GoalPattern, match_goal_objects
 from foonplan.search.graph import LocalGraph, SearchGraph
 
 
 def goal_objects(graph: SearchGraph, pattern: GoalPattern) -> list[ObjectNode]:
     """The graph objects matching ``pattern`` (graph order); :class:`GoalNotFoundError` when none does."""
-    found = [node for node in graph.candidates(pattern.label) if pattern.matches(node)]
+    labels = pattern.labels if isinstance(pattern, AnyOf) else (pattern.label,)
+    candidates = dict.fromkeys(node for label in labels for node in graph.candidates(label))
+    found = [node for node in candidates if pattern.matches(node)]
     return found if found else match_goal_objects(graph.foon.objects(), pattern)  # raises, with hints
 
 

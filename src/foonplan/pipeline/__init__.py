@@ -1,0 +1,28 @@
+"""The pipeline: samples → validation → mini-FOON → TT6 → super-FOON → TT7, and its reports."""
+
+from foonplan.pipeline.core import Dish, PipelineResult, SampleResult, run_samples, select_dish
+from foonplan.pipeline.replay import (
+    RecordedRecipe,
+    load_recorded_recipe,
+    recorded_recipe_ids,
+    recorded_samples,
+    replay_recorded,
+)
+from foonplan.pipeline.report import beats, result_to_json, result_to_markdown, write_run
+
+__all__ = [
+    "Dish",
+    "PipelineResult",
+    "RecordedRecipe",
+    "SampleResult",
+    "beats",
+    "load_recorded_recipe",
+    "recorded_recipe_ids",
+    "recorded_samples",
+    "replay_recorded",
+    "result_to_json",
+    "result_to_markdown",
+    "run_samples",
+    "select_dish",
+    "write_run",
+]

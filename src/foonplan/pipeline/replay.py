@@ -1,0 +1,85 @@
+"""Replaying recorded LLM answers: the paper's task trees 1–7 without calling any model."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+from foonplan.errors import DataNotFoundError
+from foonplan.formats import parse_foon_json_string_lenient
+from foonplan.kb import DataLayout, KnowledgeBase
+from foonplan.merge import Sample
+from foonplan.names import AliasTable
+from foonplan.pipeline.core import PipelineResult, run_samples
+from foonplan.search import CostModel, Kitchen
+from foonplan.validate import ValidationContext
+
+
+@dataclass(frozen=True)
+class RecordedRecipe:
+    """What the data holds for one recipe id: its prompt, ChatGPT's instructions, the sampled trees."""
+
+    recipe_id: str
+    prompt: str | None
+    instructions: str | None
+    sample_files: tuple[Path, ...]
+
+
+def recorded_recipe_ids(layout: DataLayout) -> list[str]:
+    """Ids of the recipes with at least one recorded task tree, sorted."""
+    return sorted({path.stem for path in layout.recorded_task_trees.glob("*/*.json")})
+
+
+def load_recorded_recipe(layout: DataLayout, recipe_id: str) -> RecordedRecipe:
+    folders = (
+        sorted(
+            (p for p in layout.recorded_task_trees.iterdir() if p.is_dir() and p.name.isdigit()),
+            key=lambda p: int(p.name),
+        )
+        if layout.recorded_task_trees.is_dir()
+        else []
+    )
+    files = tuple(folder / f"{recipe_id}.json" for folder in folders if (folder / f"{recipe_id}.json").is_file())
+    if not files:
+        known = recorded_recipe_ids(layout)
+        hint = f"; recorded recipes: {', '.join(known[:8])}…" if known else ""
+        raise DataNotFoundError(
+            f"no recorded task trees for recipe {recipe_id!r} in {layout.recorded_task_trees}{hint}"
+        )
+    prompt = instructions = None
+    prompts = layout.llm_recorded / "recipe_prompts.json"
+    responses = layout.llm_recorded / "recipe_responses.json"
+    if prompts.is_file():
+        prompt = json.loads(prompts.read_text(encoding="utf-8")).get(recipe_id)
+    if responses.is_file():
+        instructions = json.loads(responses.read_text(encoding="utf-8")).get(recipe_id)
+    return RecordedRecipe(recipe_id, prompt, instructions, files)
+
+
+def recorded_samples(recipe: RecordedRecipe) -> list[Sample]:
+    """The recorded answers read leniently, named ``sample K`` after their folder."""
+    return [
+        Sample(
+            f"sample {path.parent.name}",
+            parse_foon_json_string_lenient(path.read_text(encoding="utf-8"), source=str(path)),
+        )
+        for path in recipe.sample_files
+    ]
+
+
+def replay_recorded(
+    recipe_id: str,
+    kb: KnowledgeBase,
+    *,
+    context: ValidationContext | None = None,
+    costs: CostModel | None = None,
+    kitchen: Kitchen | None = None,
+    aliases: AliasTable | None = None,
+) -> tuple[RecordedRecipe, PipelineResult]:
+    """Run the pipeline (from the samples on) on the recorded trees of ``recipe_id``."""
+    recipe = load_recorded_recipe(kb.layout, recipe_id)
+    result = run_samples(
+        recipe_id, recorded_samples(recipe), kb, context=context, costs=costs, kitchen=kitchen, aliases=aliases
+    )
+    return recipe, result

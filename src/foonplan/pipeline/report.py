@@ -1,0 +1,231 @@
+"""Reports of a pipeline run: JSON for scripts, Markdown for people, and the files of a run directory."""
+
+from __future__ import annotations
+
+import json
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+from foonplan.formats import encode_object, foon_json_to_string, foon_text_to_string
+from foonplan.model import Foon, TaskTree
+from foonplan.pipeline.core import PipelineResult
+from foonplan.progress import draw_progress_lines, progress_lines, progress_lines_to_json, progress_lines_to_text
+from foonplan.search import Retrieval
+
+K_VALUES = (2, 3, 4, 5)
+
+
+def _retrieval_json(retrieval: Retrieval | None, graph: Foon | None = None) -> dict[str, Any]:
+    if retrieval is None:
+        return {"reachable": False, "reason": "no dish to search for", "cost": None, "units": 0}
+    payload: dict[str, Any] = {
+        "reachable": retrieval.reachable,
+        "cost": retrieval.cost if retrieval.reachable else None,
+        "units": len(retrieval.tree) if retrieval.reachable else 0,
+        "proven_optimal": retrieval.proven_optimal,
+        "reason": retrieval.reason,
+        "missing": [str(node) for node in retrieval.missing],
+        "goal": encode_object(retrieval.tree.goal) if retrieval.reachable and retrieval.tree.goal else None,
+        "uncosted_motions": list(retrieval.uncosted_motions),
+        "search_ms": round(retrieval.stats.seconds * 1000, 3) if retrieval.stats else None,
+    }
+    if graph is not None and retrieval.reachable:
+        origins = Counter(
+            "sample" if any(s.document.startswith("sample") for s in graph.sources(u)) else "foon"
+            for u in retrieval.tree.units
+        )
+        payload["units_from"] = dict(origins)
+    return payload
+
+
+def beats(result: PipelineResult) -> dict[str, bool | None]:
+    """Whether each alternative is strictly cheaper than TT1 (None when it does not exist)."""
+    tt1 = result.tree_cost(1)
+    out: dict[str, bool | None] = {}
+    for k in K_VALUES:
+        best = result.best_of(k)
+        out[f"best_of_{k}"] = None if tt1 is None or best is None else best < tt1 - 1e-9
+    for which in (6, 7):
+        cost = result.tree_cost(which)
+        out[f"tt{which}"] = None if tt1 is None or cost is None else cost < tt1 - 1e-9
+    return out
+
+
+def result_to_json(result: PipelineResult) -> dict[str, Any]:
+    support = Counter(result.mini.support(u) for u in result.mini.foon)
+    return {
+        "name": result.name,
+        "cost_model": result.costs.name,
+        "dish": {
+            "label": result.dish.label,
+            "votes": result.dish.votes,
+            "objects": [encode_object(n) for n in result.dish.objects],
+        },
+        "samples": [
+            {
+                "name": s.name,
+                "units": s.units,
+                "readable_units": len(s.tree),
+                "cost": s.cost,
+                "valid": s.valid,
+                "executable": s.executable,
+                "findings": dict(s.report.counts()),
+                "rejected": [
+                    {
+                        "unit": r.unit_index,
+                        "codes": list(r.codes),
+                        "reasons": [f.message for f in r.findings if f.is_error],
+                    }
+                    for r in result.mini.rejected
+                    if r.sample == s.name
+                ],
+            }
+            for s in result.samples
+        ],
+        "mini_foon": {
+            "units": len(result.mini.foon),
+            "objects": len(result.mini.foon.objects()),
+            "units_read": result.mini.read_units,
+            "units_rejected": len(result.mini.rejected),
+            "rejected_by_code": dict(Counter(code for r in result.mini.rejected for code in r.codes)),
+            "support": {str(k): v for k, v in sorted(support.items())},
+        },
+        "tt6": _retrieval_json(result.tt6),
+        "tt7": _retrieval_json(result.tt7, result.super_foon.foon),
+        "costs": {f"tt{i}": result.tree_cost(i) for i in range(1, 8)},
+        "best_of_k": {
+            "all": {str(k): result.best_of(k) for k in K_VALUES},
+            "valid": {str(k): result.best_of(k, valid_only=True) for k in K_VALUES},
+        },
+        "beats_tt1": beats(result),
+        "super_foon": {
+            "units": len(result.super_foon.foon),
+            "consolidations": [str(c) for c in result.super_foon.consolidations],
+            "unmatched": list(result.super_foon.unmatched),
+        },
+        "timings_ms": {stage: round(seconds * 1000, 3) for stage, seconds in result.timings.items()},
+    }
+
+
+def _cost(value: float | None) -> str:
+    return "—" if value is None else f"{value:.2f}"
+
+
+def result_to_markdown(result: PipelineResult) -> str:
+    data = result_to_json(result)
+    lines = [
+        f"# {result.name}: {result.dish.label or '(no dish)'}",
+        "",
+        f"Cost model: `{result.costs.name}`. Dish votes: "
+        + (", ".join(f"{label} ({n})" for label, n in result.dish.votes.items()) or "none")
+        + ".",
+        "",
+        "| tree | cost | units | valid | executable | rejected units |",
+        "| --- | ---: | ---: | --- | --- | ---: |",
+    ]
+    for index, sample in enumerate(data["samples"], start=1):
+        lines.append(
+            f"| TT{index} ({sample['name']}) | {_cost(sample['cost'])} | {sample['units']} | "
+            f"{'yes' if sample['valid'] else 'no'} | {'yes' if sample['executable'] else 'no'} | "
+            f"{len(sample['rejected'])} |"
+        )
+    for which in ("tt6", "tt7"):
+        tree = data[which]
+        note = "" if tree["reachable"] else f" ({tree['reason']})"
+        origin = f", from {tree['units_from']}" if tree.get("units_from") else ""
+        lines.append(f"| {which.upper()} | {_cost(tree['cost'])} | {tree['units']} | — | yes | —{note}{origin} |")
+    lines += [
+        "",
+        "Best of the first k samples: "
+        + ", ".join(f"k={k}: {_cost(v)}" for k, v in data["best_of_k"]["all"].items())
+        + "; valid samples only: "
+        + ", ".join(f"k={k}: {_cost(v)}" for k, v in data["best_of_k"]["valid"].items())
+        + ".",
+        "",
+        f"mini-FOON: {data['mini_foon']['units']} units from {data['mini_foon']['units_read']} read, "
+        f"{data['mini_foon']['units_rejected']} rejected "
+        + (
+            "(" + ", ".join(f"{code}: {n}" for code, n in data["mini_foon"]["rejected_by_code"].items()) + ")"
+            if data["mini_foon"]["rejected_by_code"]
+            else ""
+        )
+        + f"; support {data['mini_foon']['support']}.",
+        "",
+    ]
+    rejected = [(s["name"], r) for s in data["samples"] for r in s["rejected"]]
+    if rejected:
+        lines += ["## Rejected units", ""]
+        for name, r in rejected:
+            reasons = "; ".join(r["reasons"]) or ", ".join(r["codes"])
+            lines.append(f"- {name}, unit {r['unit']}: {reasons}")
+        lines.append("")
+    if data["super_foon"]["consolidations"] or data["super_foon"]["unmatched"]:
+        lines += ["## Consolidation", ""]
+        lines += [f"- {c}" for c in data["super_foon"]["consolidations"]]
+        if data["super_foon"]["unmatched"]:
+            lines.append("- unmatched (FOON has no such name): " + ", ".join(data["super_foon"]["unmatched"]))
+        lines.append("")
+    lines += ["## Timings", ""] + [f"- {stage}: {ms} ms" for stage, ms in data["timings_ms"].items()] + [""]
+    return "\n".join(lines)
+
+
+def _write_tree(tree: TaskTree, stem: Path) -> list[Path]:
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    json_path, text_path = stem.with_suffix(".json"), stem.with_suffix(".txt")
+    json_path.write_text(foon_json_to_string(tree), encoding="utf-8")
+    text_path.write_text(foon_text_to_string(tree), encoding="utf-8")
+    return [json_path, text_path]
+
+
+def write_run(
+    result: PipelineResult,
+    out: str | Path,
+    *,
+    utensils: frozenset[str] = frozenset(),
+    instructions: str | None = None,
+    raw_answers: dict[str, str] | None = None,
+    prompts: dict[str, str] | None = None,
+) -> list[Path]:
+    """Write every artefact of a run into ``out``; returns the files written.
+
+    ``recipe.txt``, ``prompts/``, ``raw/`` (answers as received), ``trees/tt1.json``… (as read,
+    + ``.txt``), ``mini_foon.json``, ``tt6.*``, ``tt7.*``, ``report.json``, ``report.md`` and
+    ``progress_tt7.txt|json|png|svg``.
+    """
+    root = Path(out)
+    root.mkdir(parents=True, exist_ok=True)
+    written: list[Path] = []
+    if instructions is not None:
+        (root / "recipe.txt").write_text(instructions.rstrip() + "\n", encoding="utf-8")
+        written.append(root / "recipe.txt")
+    for folder, texts in (("prompts", prompts), ("raw", raw_answers)):
+        for name, text in (texts or {}).items():
+            path = root / folder / f"{name.replace(' ', '-')}.txt"
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(text, encoding="utf-8")
+            written.append(path)
+    for index, sample in enumerate(result.samples, start=1):
+        written += _write_tree(sample.tree, root / "trees" / f"tt{index}")
+    (root / "mini_foon.json").write_text(foon_json_to_string(result.mini.foon), encoding="utf-8")
+    written.append(root / "mini_foon.json")
+    for which, retrieval in (("tt6", result.tt6), ("tt7", result.tt7)):
+        if retrieval is not None and retrieval.reachable:
+            written += _write_tree(retrieval.tree, root / which)
+    if result.tt7 is not None and result.tt7.reachable:
+        lines = progress_lines(result.tt7.tree, utensils=utensils)
+        (root / "progress_tt7.txt").write_text(progress_lines_to_text(lines) + "\n", encoding="utf-8")
+        (root / "progress_tt7.json").write_text(
+            json.dumps(progress_lines_to_json(lines), indent=2) + "\n", encoding="utf-8"
+        )
+        written += [root / "progress_tt7.txt", root / "progress_tt7.json"]
+        for suffix in ("png", "svg"):
+            path = root / f"progress_tt7.{suffix}"
+            draw_progress_lines(lines, path, title=f"{result.name}: progress lines of TT7")
+            written.append(path)
+    (root / "report.json").write_text(
+        json.dumps(result_to_json(result), indent=2, default=str) + "\n", encoding="utf-8"
+    )
+    (root / "report.md").write_text(result_to_markdown(result), encoding="utf-8")
+    written += [root / "report.json", root / "report.md"]
+    return written
