@@ -3,8 +3,10 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
-# The real data beside the checkout, unless the caller points elsewhere.
+# The real data beside the checkout when it is there, unless the caller points elsewhere.
+ifneq ($(wildcard ../shared/data/foon),)
 export FOONPLAN_DATA ?= $(abspath ../shared/data)
+endif
 
 .PHONY: demo test lint typecheck pytest bench clean
 
@@ -17,8 +19,7 @@ $(STAMP): pyproject.toml
 	@touch $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/foonplan kb stats
-	$(BIN)/foonplan show "$(FOONPLAN_DATA)/foon/subgraphs/txt/0001-whipped_cream.txt"
+	$(BIN)/foonplan demo --out demo-out
 
 test: $(STAMP) lint typecheck pytest
 

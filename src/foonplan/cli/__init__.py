@@ -13,6 +13,7 @@ from rich.markup import escape
 from foonplan import __version__
 from foonplan.cli.common import errors
 from foonplan.cli.data_commands import data_app
+from foonplan.cli.generate_commands import demo, generate
 from foonplan.cli.kb_commands import kb_app
 from foonplan.cli.pipeline_commands import eval_app, merge, progress, replay, validate
 from foonplan.cli.retrieve_command import retrieve
@@ -35,6 +36,8 @@ app.command("merge")(merge)
 app.command("replay")(replay)
 app.command("progress")(progress)
 app.add_typer(eval_app, name="eval")
+app.command("generate")(generate)
+app.command("demo")(demo)
 
 
 def _version(value: bool) -> None:

@@ -133,8 +133,13 @@ def result_to_markdown(result: PipelineResult) -> str:
     for which in ("tt6", "tt7"):
         tree = data[which]
         note = "" if tree["reachable"] else f" ({tree['reason']})"
-        origin = f", from {tree['units_from']}" if tree.get("units_from") else ""
-        lines.append(f"| {which.upper()} | {_cost(tree['cost'])} | {tree['units']} | — | yes | —{note}{origin} |")
+        origin = ""
+        if tree.get("units_from"):
+            origin = (
+                " (units from " + ", ".join(f"{where}: {n}" for where, n in sorted(tree["units_from"].items())) + ")"
+            )
+        made = "yes" if tree["reachable"] else "no"
+        lines.append(f"| {which.upper()}{origin} | {_cost(tree['cost'])} | {tree['units']} | — | {made} | —{note} |")
     lines += [
         "",
         "Best of the first k samples: "
