@@ -144,3 +144,21 @@ def test_retrieve_greedy_method(tmp_path: Path) -> None:
         app, ["retrieve", "--goal", "tomato", "--state", "sliced", "--graph", str(graph), "--method", "greedy"]
     )
     assert result.exit_code == 0 and "greedy tree 1" in result.stdout
+
+
+def test_pddl_and_render_commands(tmp_path: Path) -> None:
+    from examples import CUCUMBER_SALAD
+
+    tree = tmp_path / "salad.txt"
+    tree.write_text(CUCUMBER_SALAD.text)
+    result = runner.invoke(app, ["pddl", str(tree), "--solve", "--out", str(tmp_path / "pddl"), "--json"])
+    assert result.exit_code == 0, result.output
+    payload = json.loads(result.stdout)
+    assert payload["planner"]["name"] == "fast-downward" and payload["planner"]["status"] == "SOLVED_SATISFICING"
+    assert payload["tree_order"]["valid"] and (tmp_path / "pddl" / "domain.pddl").is_file()
+    primitive = runner.invoke(app, ["pddl", str(tree), "--level", "primitive", "--hands", "1", "--solve", "--json"])
+    assert primitive.exit_code == 0 and json.loads(primitive.stdout)["level"] == "primitive"
+    drawn = runner.invoke(app, ["render", str(tree), "-o", str(tmp_path / "salad.svg")])
+    assert drawn.exit_code == 0 and (tmp_path / "salad.svg").read_text().lstrip().startswith("<?xml")
+    bad = runner.invoke(app, ["pddl", str(tree), "--level", "molecular"])
+    assert bad.exit_code == 2

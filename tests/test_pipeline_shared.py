@@ -147,3 +147,34 @@ def test_validate_and_merge_cli(shared_data: DataLayout, tmp_path: Path) -> None
         ["progress", str(tmp_path / "mini.json"), "--data", str(shared_data.root), "--png", str(tmp_path / "p.png")],
     )
     assert shown.exit_code == 0 and (tmp_path / "p.png").is_file()
+
+
+def test_every_tt7_compiles_and_plans_at_both_levels(kb: KnowledgeBase, context: ValidationContext) -> None:
+    from foonplan.pddl import compile_object_level, compile_primitive_level, solve
+
+    with_tt7 = 0
+    for recipe_id in recorded_recipe_ids(kb.layout):
+        _, result = replay_recorded(recipe_id, kb, context=context)
+        if result.tt7 is None or not result.tt7.reachable:
+            continue
+        with_tt7 += 1
+        tree = result.tt7.tree
+        assert solve(compile_object_level(tree, name=recipe_id)).solved, recipe_id
+        assert solve(compile_primitive_level(tree, utensils=kb.utensils, name=recipe_id)).solved, recipe_id
+    assert with_tt7 == 12
+
+
+@pytest.mark.parametrize("recipe_id", ["0de6cbc2be", "2645678af9", "19d03d9e2b"])
+def test_a_tt7_without_an_essential_unit_has_no_plan(
+    kb: KnowledgeBase, context: ValidationContext, recipe_id: str
+) -> None:
+    from foonplan.model import TaskTree
+    from foonplan.pddl import compile_object_level, leaves_of, solve
+
+    _, result = replay_recorded(recipe_id, kb, context=context)
+    assert result.tt7 is not None
+    tree = result.tt7.tree
+    for drop in range(len(tree)):  # every unit of a minimal tree is essential
+        broken = TaskTree(tree.units[:drop] + tree.units[drop + 1 :], goal=tree.goal)
+        check = solve(compile_object_level(broken, kitchen=leaves_of(tree)))
+        assert not check.solved, (recipe_id, drop)

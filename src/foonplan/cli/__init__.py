@@ -16,6 +16,7 @@ from foonplan.cli.data_commands import data_app
 from foonplan.cli.generate_commands import demo, generate
 from foonplan.cli.kb_commands import kb_app
 from foonplan.cli.pipeline_commands import eval_app, merge, progress, replay, validate
+from foonplan.cli.plan_commands import pddl, render_command
 from foonplan.cli.retrieve_command import retrieve
 from foonplan.cli.tree_commands import convert, show
 from foonplan.errors import FoonplanError
@@ -38,6 +39,8 @@ app.command("progress")(progress)
 app.add_typer(eval_app, name="eval")
 app.command("generate")(generate)
 app.command("demo")(demo)
+app.command("pddl")(pddl)
+app.command("render")(render_command)
 
 
 def _version(value: bool) -> None:

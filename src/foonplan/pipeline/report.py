@@ -11,6 +11,7 @@ from foonplan.formats import encode_object, foon_json_to_string, foon_text_to_st
 from foonplan.model import Foon, TaskTree
 from foonplan.pipeline.core import PipelineResult
 from foonplan.progress import draw_progress_lines, progress_lines, progress_lines_to_json, progress_lines_to_text
+from foonplan.render import render
 from foonplan.search import Retrieval
 
 K_VALUES = (2, 3, 4, 5)
@@ -195,8 +196,8 @@ def write_run(
     """Write every artefact of a run into ``out``; returns the files written.
 
     ``recipe.txt``, ``prompts/``, ``raw/`` (answers as received), ``trees/tt1.json``… (as read,
-    + ``.txt``), ``mini_foon.json``, ``tt6.*``, ``tt7.*``, ``report.json``, ``report.md`` and
-    ``progress_tt7.txt|json|png|svg``.
+    + ``.txt``), ``mini_foon.json``, ``tt6.*`` and ``tt7.*`` (JSON, FOON text, pictures),
+    ``report.json``, ``report.md`` and ``progress_tt7.txt|json|png|svg``.
     """
     root = Path(out)
     root.mkdir(parents=True, exist_ok=True)
@@ -217,6 +218,12 @@ def write_run(
     for which, retrieval in (("tt6", result.tt6), ("tt7", result.tt7)):
         if retrieval is not None and retrieval.reachable:
             written += _write_tree(retrieval.tree, root / which)
+    for which, retrieval in (("tt6", result.tt6), ("tt7", result.tt7)):
+        if retrieval is not None and retrieval.reachable and retrieval.tree.units:
+            for suffix in ("png", "svg"):
+                path = root / f"{which}.{suffix}"
+                render(retrieval.tree, path, title=f"{result.name}: {which.upper()}, cost {retrieval.cost:.2f}")
+                written.append(path)
     if result.tt7 is not None and result.tt7.reachable:
         lines = progress_lines(result.tt7.tree, utensils=utensils)
         (root / "progress_tt7.txt").write_text(progress_lines_to_text(lines) + "\n", encoding="utf-8")
