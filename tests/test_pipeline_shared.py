@@ -178,3 +178,14 @@ def test_a_tt7_without_an_essential_unit_has_no_plan(
         broken = TaskTree(tree.units[:drop] + tree.units[drop + 1 :], goal=tree.goal)
         check = solve(compile_object_level(broken, kitchen=leaves_of(tree)))
         assert not check.solved, (recipe_id, drop)
+
+
+def test_replay_with_an_alias_file(shared_data: DataLayout, tmp_path: Path) -> None:
+    aliases = tmp_path / "aliases.tsv"
+    aliases.write_text("blendermixture\tsmoothie\n")
+    result = runner.invoke(
+        app, ["replay", "0de6cbc2be", "--data", str(shared_data.root), "--aliases", str(aliases), "--json"]
+    )
+    assert result.exit_code == 0, result.output
+    consolidations = json.loads(result.stdout)["super_foon"]["consolidations"]
+    assert "label 'blendermixture' → 'smoothie' (alias)" in consolidations

@@ -13,13 +13,13 @@ draws one row per ingredient as the paper's figure does.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from foonplan.errors import FoonFormatError
+from foonplan.formats import read_json_file
 from foonplan.model import FunctionalUnit, ObjectNode, TaskTree
 from foonplan.names import NameNormaliser
 
@@ -175,12 +175,7 @@ def progress_lines_to_json(lines: Sequence[ProgressLine]) -> list[dict[str, Any]
 def parse_progress_lines(path: str | Path) -> list[ProgressLine]:
     """Read a progress-line file in the gold format."""
     path = Path(path)
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as error:
-        raise FoonFormatError(
-            f"invalid JSON: {error.msg}", code="json.syntax", source=str(path), line=error.lineno, column=error.colno
-        ) from error
+    data = read_json_file(path)
     lines = []
     for index, entry in enumerate(data):
         try:

@@ -13,7 +13,10 @@ from rich.markup import escape
 from rich.table import Table
 
 from foonplan.formats import encode_object, encode_unit
+from foonplan.kb import KnowledgeBase
 from foonplan.model import ObjectNode, TaskTree
+from foonplan.names import AliasTable, load_alias_file
+from foonplan.search import ROBOT_PROFILES, CostModel, load_cost_model, robot_profile
 
 console = Console()
 errors = Console(stderr=True)
@@ -25,6 +28,27 @@ DataOption = Annotated[
     ),
 ]
 JsonOption = Annotated[bool, typer.Option("--json", help="Print machine-readable JSON to stdout.")]
+CostsOption = Annotated[Path | None, typer.Option("--costs", help="Motion-cost file or profile.", exists=True)]
+RobotOption = Annotated[str | None, typer.Option(help=f"Robot profile: {', '.join(ROBOT_PROFILES)}.")]
+AliasesOption = Annotated[
+    Path | None,
+    typer.Option("--aliases", help="Alias file for name consolidation (alias<TAB>name lines, or JSON).", exists=True),
+]
+
+
+def cost_model_from_options(kb: KnowledgeBase, costs_file: Path | None, robot: str | None) -> CostModel:
+    """--costs FILE, --robot NAME, or the knowledge base's motion costs."""
+    if costs_file is not None and robot is not None:
+        raise typer.BadParameter("give --costs or --robot, not both", param_hint="--robot")
+    if costs_file is not None:
+        return load_cost_model(costs_file)
+    if robot is not None:
+        return robot_profile(robot)
+    return CostModel(kb.motion_costs, name="motion_cost.json")
+
+
+def aliases_from_option(path: Path | None) -> AliasTable | None:
+    return load_alias_file(path) if path is not None else None
 
 
 def print_json(payload: Any) -> None:

@@ -10,8 +10,18 @@ import platformdirs
 import typer
 from rich.markup import escape
 
-from foonplan.cli.common import DataOption, JsonOption, console, errors, print_json
-from foonplan.cli.pipeline_commands import CostsOption, RobotOption, _costs
+from foonplan.cli.common import (
+    AliasesOption,
+    CostsOption,
+    DataOption,
+    JsonOption,
+    RobotOption,
+    aliases_from_option,
+    console,
+    cost_model_from_options,
+    errors,
+    print_json,
+)
 from foonplan.demo import run_demo
 from foonplan.kb import load_knowledge_base
 from foonplan.llm import TREE_STYLES, DishSpec, LLMSettings, OpenAIChatClient
@@ -53,6 +63,7 @@ def generate(
     ] = None,
     costs_file: CostsOption = None,
     robot: RobotOption = None,
+    aliases_file: AliasesOption = None,
     out: Annotated[Path | None, typer.Option(help="Write prompts, answers, trees, reports and pictures here.")] = None,
     data: DataOption = None,
     cache_dir: Annotated[Path | None, typer.Option(help="Answer cache (default: the user cache dir).")] = None,
@@ -78,7 +89,7 @@ def generate(
     )
     client = OpenAIChatClient(settings)
     kitchen = load_kitchen(kitchen_file, utensils=kb.utensils) if kitchen_file is not None else None
-    costs = _costs(kb, costs_file, robot)
+    costs = cost_model_from_options(kb, costs_file, robot)
     printer = errors if as_json else console
     with printer.status("starting", spinner="dots") as status:
 
@@ -95,6 +106,7 @@ def generate(
             kitchen=kitchen,
             costs=costs,
             max_recipe_attempts=recipe_attempts,
+            aliases=aliases_from_option(aliases_file),
             progress=progress,
         )
     if out is not None:

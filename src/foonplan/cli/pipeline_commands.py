@@ -10,7 +10,18 @@ import typer
 from rich.markup import escape
 from rich.table import Table
 
-from foonplan.cli.common import DataOption, JsonOption, console, errors, print_json
+from foonplan.cli.common import (
+    AliasesOption,
+    CostsOption,
+    DataOption,
+    JsonOption,
+    RobotOption,
+    aliases_from_option,
+    console,
+    cost_model_from_options,
+    errors,
+    print_json,
+)
 from foonplan.errors import DataNotFoundError
 from foonplan.evaluation import (
     ALTERNATIVES,
@@ -19,12 +30,12 @@ from foonplan.evaluation import (
     plot_cost_optimization,
 )
 from foonplan.formats import read_tree, read_tree_lenient, write_tree
-from foonplan.kb import KnowledgeBase, load_knowledge_base
+from foonplan.kb import load_knowledge_base
 from foonplan.merge import Sample, build_mini_foon
 from foonplan.pipeline import replay_recorded, result_to_json, result_to_markdown, write_run
 from foonplan.pipeline.report import K_VALUES
 from foonplan.progress import draw_progress_lines, progress_lines, progress_lines_to_json, progress_lines_to_text
-from foonplan.search import ROBOT_PROFILES, CostModel, GoalPattern, load_cost_model, load_kitchen, robot_profile
+from foonplan.search import GoalPattern, load_kitchen
 from foonplan.validate import ValidationContext, validate_answer
 
 eval_app = typer.Typer(help="Re-run the paper's experiments.", no_args_is_help=True)
@@ -32,18 +43,6 @@ eval_app = typer.Typer(help="Re-run the paper's experiments.", no_args_is_help=T
 TreeArgument = Annotated[
     Path, typer.Argument(help="A task tree file (.json or FOON text).", exists=True, dir_okay=False)
 ]
-CostsOption = Annotated[Path | None, typer.Option("--costs", help="Motion-cost file or profile.", exists=True)]
-RobotOption = Annotated[str | None, typer.Option(help=f"Robot profile: {', '.join(ROBOT_PROFILES)}.")]
-
-
-def _costs(kb: KnowledgeBase, costs_file: Path | None, robot: str | None) -> CostModel:
-    if costs_file is not None and robot is not None:
-        raise typer.BadParameter("give --costs or --robot, not both", param_hint="--robot")
-    if costs_file is not None:
-        return load_cost_model(costs_file)
-    if robot is not None:
-        return robot_profile(robot)
-    return CostModel(kb.motion_costs, name="motion_cost.json")
 
 
 def validate(
@@ -140,11 +139,14 @@ def replay(
     out: Annotated[Path | None, typer.Option(help="Write the seven trees, reports and pictures here.")] = None,
     costs_file: CostsOption = None,
     robot: RobotOption = None,
+    aliases_file: AliasesOption = None,
     as_json: JsonOption = False,
 ) -> None:
     """Task trees 1–7 from the recorded LLM answers of a recipe: validation, mini-FOON, TT6, super-FOON, TT7."""
     kb = load_knowledge_base(data)
-    recipe, result = replay_recorded(recipe_id, kb, costs=_costs(kb, costs_file, robot))
+    recipe, result = replay_recorded(
+        recipe_id, kb, costs=cost_model_from_options(kb, costs_file, robot), aliases=aliases_from_option(aliases_file)
+    )
     if out is not None:
         raw = {f"sample-{p.parent.name}": p.read_text(encoding="utf-8") for p in recipe.sample_files}
         prompts = {"recipe": recipe.prompt} if recipe.prompt else None
@@ -195,7 +197,7 @@ def cost_optimization(
 ) -> None:
     """The paper's cost experiment on every recorded recipe: TT1–TT7 and how often each beats TT1."""
     kb = load_knowledge_base(data)
-    report = evaluate_cost_optimization(kb, costs=_costs(kb, costs_file, robot))
+    report = evaluate_cost_optimization(kb, costs=cost_model_from_options(kb, costs_file, robot))
     if plot is not None:
         plot_cost_optimization(report, plot)
     shares = {a: report.share(a) for a in ALTERNATIVES}

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from foonplan.errors import FoonFormatError
-from foonplan.formats.common import LenientRead
+from foonplan.formats.common import LenientRead, read_json_file
 from foonplan.formats.foon_json import (
     decode_unit,
     encode_object,
@@ -120,6 +120,7 @@ __all__ = [
     "parse_foon_text_lenient",
     "parse_foon_text_string",
     "parse_foon_text_string_lenient",
+    "read_json_file",
     "read_tree",
     "read_tree_lenient",
     "write_foon_json",

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import hashlib
-import json
 import logging
 import os
 import pickle
@@ -16,7 +15,7 @@ from typing import Any, Literal
 
 from foonplan import __version__
 from foonplan.errors import FoonFormatError
-from foonplan.formats import parse_foon_json_string_lenient, parse_foon_text_string_lenient
+from foonplan.formats import parse_foon_json_string_lenient, parse_foon_text_string_lenient, read_json_file
 from foonplan.formats.foon_json import decode_object
 from foonplan.kb.layout import DataLayout, default_cache_dir, resolve_data_dir
 from foonplan.model import Foon, FunctionalUnit, Motion, ObjectNode, Source, TaskTree, TextState
@@ -237,7 +236,7 @@ def _build(layout: DataLayout, folder: Path, fmt: SubgraphFormat, digest: str) -
         if not path.is_file():
             missing.append(str(path.relative_to(layout.root)))
             return None
-        return _read_json(path)
+        return read_json_file(path)
 
     costs_data = optional(layout.motion_costs) or {}
     motion_costs = {str(k): float(v) for k, v in costs_data.items()}
@@ -313,15 +312,6 @@ class _Interner:
             for unit in tree.units
         )
         return replace(tree, units=units)
-
-
-def _read_json(path: Path) -> Any:
-    try:
-        return json.loads(path.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as error:
-        raise FoonFormatError(
-            f"invalid JSON: {error.msg}", code="json.syntax", source=str(path), line=error.lineno, column=error.colno
-        ) from error
 
 
 def _objects(data: Any, path: Path, *, path_prefix: str = "$") -> tuple[ObjectNode, ...]:

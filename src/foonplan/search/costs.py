@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from foonplan.errors import FoonFormatError, SearchError
+from foonplan.formats import read_json_file
 
 _KEY_DROPS = re.compile(r"[\s\-_*]+")
 
@@ -160,12 +161,7 @@ def cost_model_from_data(data: Any, *, source: str = "<data>") -> CostModel:
 def load_cost_model(path: str | Path) -> CostModel:
     """Read a cost file (flat table or profile)."""
     path = Path(path)
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as error:
-        raise FoonFormatError(
-            f"invalid JSON: {error.msg}", code="json.syntax", source=str(path), line=error.lineno, column=error.colno
-        ) from error
+    data = read_json_file(path)
     return cost_model_from_data(data, source=str(path))
 
 

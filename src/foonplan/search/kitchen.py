@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import json
 from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 from foonplan.errors import FoonFormatError
+from foonplan.formats import read_json_file
 from foonplan.formats.foon_json import decode_object
 from foonplan.model import ObjectNode, TaskTree
 from foonplan.names import NameNormaliser
@@ -124,12 +124,7 @@ def kitchen_from_data(data: Any, *, source: str = "<data>", utensils: Iterable[s
 
 def load_kitchen(path: str | Path, *, utensils: Iterable[str] = ()) -> Kitchen:
     path = Path(path)
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as error:
-        raise FoonFormatError(
-            f"invalid JSON: {error.msg}", code="json.syntax", source=str(path), line=error.lineno, column=error.colno
-        ) from error
+    data = read_json_file(path)
     return kitchen_from_data(data, source=str(path), utensils=utensils)
 
 
