@@ -38,7 +38,7 @@ def summary(times: list[float]) -> str:
 
 
 def decisions(expansions: list[int]) -> str:
-    return f"{decisions(expansions)}"
+    return f"(decisions: median {statistics.median(expansions):.0f}, max {max(expansions)})"
 
 
 def measure(graph, goals):  # type: ignore[no-untyped-def]

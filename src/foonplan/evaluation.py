@@ -9,8 +9,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from foonplan.kb import KnowledgeBase
+from foonplan.merge import DROP_PREFIXES
 from foonplan.pipeline import PipelineResult, beats, recorded_recipe_ids, replay_recorded
-from foonplan.pipeline.report import K_VALUES
+from foonplan.pipeline.report import K_VALUES, rounded
 from foonplan.progress import ProgressComparison, compare_progress_lines, parse_progress_lines, progress_lines
 from foonplan.search import CostModel
 from foonplan.validate import ValidationContext
@@ -65,12 +66,17 @@ def evaluate_cost_optimization(
     recipe_ids: Sequence[str] | None = None,
     costs: CostModel | None = None,
     context: ValidationContext | None = None,
+    drop: tuple[str, ...] = DROP_PREFIXES,
 ) -> CostOptimizationReport:
-    """Replay every recorded recipe (or ``recipe_ids``) and tabulate the costs of TT1–TT7."""
+    """Replay every recorded recipe (or ``recipe_ids``) and tabulate the costs of TT1–TT7.
+
+    ``drop`` chooses the checks that keep units out of the mini-FOON (see
+    :func:`~foonplan.pipeline.run_samples`).
+    """
     context = context or ValidationContext.from_knowledge_base(kb)
     rows, results = [], []
     for recipe_id in recipe_ids if recipe_ids is not None else recorded_recipe_ids(kb.layout):
-        _, result = replay_recorded(recipe_id, kb, context=context, costs=costs)
+        _, result = replay_recorded(recipe_id, kb, context=context, costs=costs, drop=drop)
         results.append(result)
         by_sample = Counter(r.sample for r in result.mini.rejected)
         rows.append(
@@ -81,9 +87,9 @@ def evaluate_cost_optimization(
                 rejected=tuple(by_sample[s.name] for s in result.samples),
                 rejected_by_code=dict(Counter(code for r in result.mini.rejected for code in r.codes)),
                 mini_units=len(result.mini.foon),
-                costs={i: result.tree_cost(i) for i in range(1, 8)},
-                best_of_k={k: result.best_of(k) for k in K_VALUES},
-                best_of_k_valid={k: result.best_of(k, valid_only=True) for k in K_VALUES},
+                costs={i: rounded(result.tree_cost(i)) for i in range(1, 8)},
+                best_of_k={k: rounded(result.best_of(k)) for k in K_VALUES},
+                best_of_k_valid={k: rounded(result.best_of(k, valid_only=True)) for k in K_VALUES},
                 beats_tt1=beats(result),
             )
         )

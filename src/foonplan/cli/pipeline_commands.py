@@ -31,7 +31,7 @@ from foonplan.evaluation import (
 )
 from foonplan.formats import read_tree, read_tree_lenient, write_tree
 from foonplan.kb import load_knowledge_base
-from foonplan.merge import Sample, build_mini_foon
+from foonplan.merge import DROP_PREFIXES, PAPER_DROP_PREFIXES, Sample, build_mini_foon
 from foonplan.pipeline import replay_recorded, result_to_json, result_to_markdown, write_run
 from foonplan.pipeline.report import K_VALUES
 from foonplan.progress import draw_progress_lines, progress_lines, progress_lines_to_json, progress_lines_to_text
@@ -193,11 +193,15 @@ def cost_optimization(
     costs_file: CostsOption = None,
     robot: RobotOption = None,
     plot: Annotated[Path | None, typer.Option(help="Draw the paper's bar chart to this file (.png/.svg).")] = None,
+    paper_checks: Annotated[
+        bool, typer.Option("--paper-checks", help="Drop units for the paper's checks only (syntax, transitions).")
+    ] = False,
     as_json: JsonOption = False,
 ) -> None:
     """The paper's cost experiment on every recorded recipe: TT1–TT7 and how often each beats TT1."""
     kb = load_knowledge_base(data)
-    report = evaluate_cost_optimization(kb, costs=cost_model_from_options(kb, costs_file, robot))
+    drop = PAPER_DROP_PREFIXES if paper_checks else DROP_PREFIXES
+    report = evaluate_cost_optimization(kb, costs=cost_model_from_options(kb, costs_file, robot), drop=drop)
     if plot is not None:
         plot_cost_optimization(report, plot)
     shares = {a: report.share(a) for a in ALTERNATIVES}

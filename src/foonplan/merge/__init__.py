@@ -2,6 +2,7 @@
 
 from foonplan.merge.mini_foon import (
     DROP_PREFIXES,
+    PAPER_DROP_PREFIXES,
     MiniFoon,
     RejectedUnit,
     Sample,
@@ -13,6 +14,7 @@ from foonplan.merge.super_foon import Consolidation, Consolidator, SuperFoon, bu
 
 __all__ = [
     "DROP_PREFIXES",
+    "PAPER_DROP_PREFIXES",
     "Consolidation",
     "Consolidator",
     "MiniFoon",

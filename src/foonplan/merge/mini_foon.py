@@ -11,9 +11,11 @@ from foonplan.names import NameNormaliser
 from foonplan.validate import Finding, ValidationContext, ValidationReport, validate_answer
 from foonplan.validate.transitions import state_key
 
-#: Finding codes that keep a unit out of the mini-FOON (the paper's syntax and logic checks). Tree
+#: Finding codes (by prefix) that keep a unit out of the mini-FOON: every syntax and logic error. Tree
 #: findings (order, unused outputs) do not: the mini-FOON is a graph, searched again anyway.
-DROP_PREFIXES = ("syntax.", "logic.")
+DROP_PREFIXES: tuple[str, ...] = ("syntax.", "logic.")
+#: The paper's own checks only: syntax errors and impossible state transitions.
+PAPER_DROP_PREFIXES: tuple[str, ...] = ("syntax.", "logic.impossible-transition")
 
 
 @dataclass(frozen=True)
@@ -32,11 +34,12 @@ class RejectedUnit:
     unit_index: int | None
     unit: FunctionalUnit | None  # None when the unit could not even be read
     findings: tuple[Finding, ...]
+    drop: tuple[str, ...] = DROP_PREFIXES
 
     @property
     def codes(self) -> tuple[str, ...]:
         """The codes that kept the unit out (other findings about it are in ``findings`` too)."""
-        return tuple(dict.fromkeys(f.code for f in self.findings if f.is_error and f.code.startswith(DROP_PREFIXES)))
+        return tuple(dict.fromkeys(f.code for f in self.findings if f.is_error and f.code.startswith(self.drop)))
 
 
 def normalise_object(node: ObjectNode, names: NameNormaliser) -> ObjectNode:
@@ -85,10 +88,16 @@ class MiniFoon:
 
 
 def build_mini_foon(
-    samples: Sequence[Sample], context: ValidationContext, *, normaliser: NameNormaliser | None = None
+    samples: Sequence[Sample],
+    context: ValidationContext,
+    *,
+    normaliser: NameNormaliser | None = None,
+    drop: tuple[str, ...] = DROP_PREFIXES,
 ) -> MiniFoon:
-    """Merge the samples: validate each, keep the units without syntax or logic errors, normalise
-    their names, and add them to one graph (duplicates merge; each unit remembers its samples).
+    """Merge the samples: validate each, keep the units without errors whose codes start with one of
+    ``drop`` (default: every syntax and logic error; :data:`PAPER_DROP_PREFIXES` for the paper's
+    checks only), normalise their names, and add them to one graph (duplicates merge; each unit
+    remembers its samples).
 
     Examples
     --------
@@ -103,19 +112,19 @@ def build_mini_foon(
     for sample in samples:
         report = validate_answer(sample.read, context)
         reports[sample.name] = report
-        dropping = {f.unit_index for f in report.errors if f.code.startswith(DROP_PREFIXES)}
+        dropping = {f.unit_index for f in report.errors if f.code.startswith(drop)}
         unreadable = [e.unit_index for e in sample.read.errors]
         for index in sorted(i for i in unreadable if i is not None):
-            rejected.append(RejectedUnit(sample.name, index, None, report.for_unit(index)))
+            rejected.append(RejectedUnit(sample.name, index, None, report.for_unit(index), drop))
         if None in unreadable:
             rejected.append(
-                RejectedUnit(sample.name, None, None, tuple(f for f in report.findings if f.unit_index is None))
+                RejectedUnit(sample.name, None, None, tuple(f for f in report.findings if f.unit_index is None), drop)
             )
         for position, unit in enumerate(sample.read.tree.units):
             read_units += 1
             index = unit.source.unit_index if unit.source and unit.source.unit_index is not None else position
             if index in dropping:
-                rejected.append(RejectedUnit(sample.name, index, unit, report.for_unit(index)))
+                rejected.append(RejectedUnit(sample.name, index, unit, report.for_unit(index), drop))
                 continue
             normal = normalise_unit(unit, names)
             foon.add(

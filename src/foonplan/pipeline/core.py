@@ -22,7 +22,15 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
 from foonplan.kb import KnowledgeBase
-from foonplan.merge import MiniFoon, Sample, SuperFoon, build_mini_foon, build_super_foon, normalise_object
+from foonplan.merge import (
+    DROP_PREFIXES,
+    MiniFoon,
+    Sample,
+    SuperFoon,
+    build_mini_foon,
+    build_super_foon,
+    normalise_object,
+)
 from foonplan.model import ObjectNode, TaskTree
 from foonplan.names import AliasTable
 from foonplan.search import (
@@ -47,12 +55,8 @@ class SampleResult:
     report: ValidationReport
     cost: float
     units: int  # units in the answer, readable or not
-    valid: bool  # no syntax or logic error in any unit
+    valid: bool  # no unit has an error the mini-FOON drops units for
     executable: bool  # readable, in order, and it makes the dish
-
-    @property
-    def rejected_codes(self) -> Counter[str]:
-        return Counter(f.code for f in self.report.errors if f.code.startswith(("syntax.", "logic.")))
 
 
 @dataclass(frozen=True)
@@ -145,6 +149,7 @@ def run_samples(
     kitchen: Kitchen | None = None,
     aliases: AliasTable | None = None,
     leaf_max_ingredients: int | None = 1,
+    drop: tuple[str, ...] = DROP_PREFIXES,
 ) -> PipelineResult:
     """Steps 2–6 of the pipeline on already generated samples (see the module docstring).
 
@@ -167,6 +172,9 @@ def run_samples(
     leaf_max_ingredients
         Objects no unit makes are taken as given when they hold at most this many ingredients (1: an
         item in its packaging is given, a mixture an LLM forgot to make is not); None for any leaf.
+    drop
+        Finding-code prefixes that keep a unit out of the mini-FOON and make a sample invalid
+        (:data:`~foonplan.merge.PAPER_DROP_PREFIXES` for the paper's checks only).
     """
     timings: dict[str, float] = {}
     clock = time.perf_counter()
@@ -181,7 +189,7 @@ def run_samples(
     costs = costs or CostModel(kb.motion_costs, name="motion_cost.json")
     base = kitchen or Kitchen(utensils=kb.utensils)
     start = replace(base, leaves_available=True, leaf_max_ingredients=leaf_max_ingredients)
-    mini = build_mini_foon(samples, context)
+    mini = build_mini_foon(samples, context, drop=drop)
     lap("validate+mini-foon")
     dish = select_dish(samples, mini, context, start)
     goal = GoalPattern(dish.label) if dish.label else None
@@ -208,7 +216,7 @@ def run_samples(
                 report,
                 _sample_cost(sample.read.tree, costs),
                 units,
-                valid=not any(f.code.startswith(("syntax.", "logic.")) for f in report.errors),
+                valid=not any(f.code.startswith(drop) for f in report.errors),
                 executable=not sample.read.errors and in_order and makes_dish,
             )
         )

@@ -9,7 +9,7 @@ from pathlib import Path
 from foonplan.errors import DataNotFoundError
 from foonplan.formats import parse_foon_json_string_lenient
 from foonplan.kb import DataLayout, KnowledgeBase
-from foonplan.merge import Sample
+from foonplan.merge import DROP_PREFIXES, Sample
 from foonplan.names import AliasTable
 from foonplan.pipeline.core import PipelineResult, run_samples
 from foonplan.search import CostModel, Kitchen
@@ -76,10 +76,18 @@ def replay_recorded(
     costs: CostModel | None = None,
     kitchen: Kitchen | None = None,
     aliases: AliasTable | None = None,
+    drop: tuple[str, ...] = DROP_PREFIXES,
 ) -> tuple[RecordedRecipe, PipelineResult]:
     """Run the pipeline (from the samples on) on the recorded trees of ``recipe_id``."""
     recipe = load_recorded_recipe(kb.layout, recipe_id)
     result = run_samples(
-        recipe_id, recorded_samples(recipe), kb, context=context, costs=costs, kitchen=kitchen, aliases=aliases
+        recipe_id,
+        recorded_samples(recipe),
+        kb,
+        context=context,
+        costs=costs,
+        kitchen=kitchen,
+        aliases=aliases,
+        drop=drop,
     )
     return recipe, result

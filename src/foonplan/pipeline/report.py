@@ -17,12 +17,17 @@ from foonplan.search import Retrieval
 K_VALUES = (2, 3, 4, 5)
 
 
+def rounded(cost: float | None) -> float | None:
+    """Costs for reports: sums of costs like 0.1 + 0.2 shown as 0.3, not 0.30000000000000004."""
+    return None if cost is None else round(cost, 9)
+
+
 def _retrieval_json(retrieval: Retrieval | None, graph: Foon | None = None) -> dict[str, Any]:
     if retrieval is None:
         return {"reachable": False, "reason": "no dish to search for", "cost": None, "units": 0}
     payload: dict[str, Any] = {
         "reachable": retrieval.reachable,
-        "cost": retrieval.cost if retrieval.reachable else None,
+        "cost": rounded(retrieval.cost) if retrieval.reachable else None,
         "units": len(retrieval.tree) if retrieval.reachable else 0,
         "proven_optimal": retrieval.proven_optimal,
         "reason": retrieval.reason,
@@ -68,7 +73,7 @@ def result_to_json(result: PipelineResult) -> dict[str, Any]:
                 "name": s.name,
                 "units": s.units,
                 "readable_units": len(s.tree),
-                "cost": s.cost,
+                "cost": rounded(s.cost),
                 "valid": s.valid,
                 "executable": s.executable,
                 "findings": dict(s.report.counts()),
@@ -94,10 +99,10 @@ def result_to_json(result: PipelineResult) -> dict[str, Any]:
         },
         "tt6": _retrieval_json(result.tt6),
         "tt7": _retrieval_json(result.tt7, result.super_foon.foon),
-        "costs": {f"tt{i}": result.tree_cost(i) for i in range(1, 8)},
+        "costs": {f"tt{i}": rounded(result.tree_cost(i)) for i in range(1, 8)},
         "best_of_k": {
-            "all": {str(k): result.best_of(k) for k in K_VALUES},
-            "valid": {str(k): result.best_of(k, valid_only=True) for k in K_VALUES},
+            "all": {str(k): rounded(result.best_of(k)) for k in K_VALUES},
+            "valid": {str(k): rounded(result.best_of(k, valid_only=True)) for k in K_VALUES},
         },
         "beats_tt1": beats(result),
         "super_foon": {
