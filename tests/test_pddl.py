@@ -169,3 +169,11 @@ def test_a_poured_container_must_stand_upright_again() -> None:
         < actions.index("set_upright_jug_hand_1")
         < actions.index("u001_pour_from_pour")
     )
+
+
+def test_pyperplan_solves_the_same_tasks() -> None:
+    # The fallback planner: the compiled tasks use plain STRIPS (positive preconditions only).
+    tree = CUCUMBER_SALAD.tree()
+    for task in (compile_object_level(tree), compile_primitive_level(chop_then_carry(), hands=1, utensils=UTENSILS)):
+        check = solve(task, planner="pyperplan")
+        assert check.planner == "pyperplan" and check.solved

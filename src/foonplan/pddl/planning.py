@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -88,6 +89,7 @@ def solve(task: CompiledTask, *, planner: str | None = None, timeout: float | No
     """Run a planner (the first of :data:`PLANNERS` installed, unless ``planner`` names one).
 
     This checks that the dish can be made from the initial state without trusting the tree's order.
+    ``timeout`` (seconds) applies to Fast Downward; pyperplan runs to the end.
     """
     names = available_planners() if planner is None else [planner]
     if not names:
@@ -95,11 +97,10 @@ def solve(task: CompiledTask, *, planner: str | None = None, timeout: float | No
             f"no planner installed: install one of {', '.join(PLANNERS)} (up-fast-downward, up-pyperplan)"
         )
     chosen = names[0]
-    import time
-
     started = time.perf_counter()
     with OneshotPlanner(name=chosen) as engine:
-        result = engine.solve(task.problem, timeout=timeout)
+        # pyperplan has no time limit of its own (and warns when given one).
+        result = engine.solve(task.problem, timeout=None if chosen == "pyperplan" else timeout)
     seconds = time.perf_counter() - started
     status = result.status.name
     steps: tuple[PlanStep, ...] = ()
