@@ -67,6 +67,18 @@ def test_replay_report_is_complete(kb: KnowledgeBase, context: ValidationContext
     assert any("liquidmilk" in c for c in report["super_foon"]["consolidations"])
 
 
+def test_a_dish_whose_units_were_all_rejected_is_explained(kb: KnowledgeBase, context: ValidationContext) -> None:
+    # 033ad64d65 has one sample; its last unit (tossing the salad) holds ingredients from nowhere.
+    _, result = replay_recorded("033ad64d65", kb, context=context)
+    report = result_to_json(result)
+    assert report["dish"]["label"] == "salad"
+    for which in ("tt6", "tt7"):
+        assert not report[which]["reachable"]
+        assert report[which]["reason"] == (
+            "no dish to search for: no unit left in the mini-FOON makes 'salad' (its units were rejected)"
+        )
+
+
 def test_replay_cli_writes_the_run(shared_data: DataLayout, tmp_path: Path) -> None:
     out = tmp_path / "run"
     result = runner.invoke(app, ["replay", "0de6cbc2be", "--data", str(shared_data.root), "--out", str(out), "--json"])

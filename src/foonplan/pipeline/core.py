@@ -67,6 +67,15 @@ class Dish:
     votes: dict[str, int]
     objects: tuple[ObjectNode, ...]
 
+    @property
+    def why_no_goal(self) -> str | None:
+        """Why there is nothing to retrieve (None when there is): no final object, or none left."""
+        if self.objects:
+            return None
+        if not self.label:
+            return "no dish to search for: no sample ends in an object"
+        return f"no dish to search for: no unit left in the mini-FOON makes '{self.label}' (its units were rejected)"
+
 
 @dataclass(frozen=True)
 class PipelineResult:

@@ -22,9 +22,9 @@ def rounded(cost: float | None) -> float | None:
     return None if cost is None else round(cost, 9)
 
 
-def _retrieval_json(retrieval: Retrieval | None, graph: Foon | None = None) -> dict[str, Any]:
+def _retrieval_json(retrieval: Retrieval | None, why_none: str | None, graph: Foon | None = None) -> dict[str, Any]:
     if retrieval is None:
-        return {"reachable": False, "reason": "no dish to search for", "cost": None, "units": 0}
+        return {"reachable": False, "reason": why_none, "cost": None, "units": 0}
     payload: dict[str, Any] = {
         "reachable": retrieval.reachable,
         "cost": rounded(retrieval.cost) if retrieval.reachable else None,
@@ -97,8 +97,8 @@ def result_to_json(result: PipelineResult) -> dict[str, Any]:
             "rejected_by_code": dict(Counter(code for r in result.mini.rejected for code in r.codes)),
             "support": {str(k): v for k, v in sorted(support.items())},
         },
-        "tt6": _retrieval_json(result.tt6),
-        "tt7": _retrieval_json(result.tt7, result.super_foon.foon),
+        "tt6": _retrieval_json(result.tt6, result.dish.why_no_goal),
+        "tt7": _retrieval_json(result.tt7, result.dish.why_no_goal, result.super_foon.foon),
         "costs": {f"tt{i}": rounded(result.tree_cost(i)) for i in range(1, 8)},
         "best_of_k": {
             "all": {str(k): rounded(result.best_of(k)) for k in K_VALUES},
