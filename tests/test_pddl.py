@@ -65,9 +65,7 @@ def test_an_essential_unit_removed_gives_no_plan() -> None:
     tree = CUCUMBER_SALAD.tree()
     broken = TaskTree(tree.units[:1] + tree.units[2:], goal=tree.final_outputs[-1])
     # Without the pour into the bowl, the bowl never holds the cucumber; give the leaves of the full tree.
-    from foonplan.pddl import leaves_of
-
-    check = solve(compile_object_level(broken, kitchen=leaves_of(tree)))
+    check = solve(compile_object_level(broken, kitchen=tree.starting_objects))
     assert not check.solved and check.status.startswith("UNSOLVABLE")
     # Even ignoring deletions nothing makes the salad: every goal fact is named.
     assert check.unreachable == (

@@ -181,14 +181,14 @@ def test_a_tt7_without_an_essential_unit_has_no_plan(
     kb: KnowledgeBase, context: ValidationContext, recipe_id: str
 ) -> None:
     from foonplan.model import TaskTree
-    from foonplan.pddl import compile_object_level, leaves_of, solve
+    from foonplan.pddl import compile_object_level, solve
 
     _, result = replay_recorded(recipe_id, kb, context=context)
     assert result.tt7 is not None
     tree = result.tt7.tree
     for drop in range(len(tree)):  # every unit of a minimal tree is essential
         broken = TaskTree(tree.units[:drop] + tree.units[drop + 1 :], goal=tree.goal)
-        check = solve(compile_object_level(broken, kitchen=leaves_of(tree)))
+        check = solve(compile_object_level(broken, kitchen=tree.starting_objects))
         assert not check.solved, (recipe_id, drop)
 
 

@@ -32,15 +32,16 @@ def motions(result_tree: object) -> list[str]:
     return [u.motion.label for u in result_tree.units]  # type: ignore[attr-defined]
 
 
+# Diced onion: directly (0.9), or chopped then minced (0.3 + 0.4).
+ONION_ROWS = [
+    ("dice", ["whole"], ["diced"], 0.9),
+    ("chop", ["whole"], ["chopped"], 0.3),
+    ("mince", ["chopped"], ["diced"], 0.4),
+]
+
+
 def test_cheaper_alternative_wins() -> None:
-    graph = graph_of(
-        [
-            ("dice", ["whole"], ["diced"], 0.9),
-            ("chop", ["whole"], ["chopped"], 0.3),
-            ("mince", ["chopped"], ["diced"], 0.4),
-        ],
-        ["whole"],
-    )
+    graph = graph_of(ONION_ROWS, ["whole"])
     result = retrieve_cheapest_tree(graph, "diced")
     assert motions(result.tree) == ["chop", "mince"] and result.cost == pytest.approx(0.7)
     replay(result.tree, graph)
@@ -188,15 +189,7 @@ def test_robot_profiles_price_every_foon_motion_differently() -> None:
 
 
 def test_k_cheapest_are_distinct_minimal_and_ordered() -> None:
-    graph = graph_of(
-        [
-            ("dice", ["whole"], ["diced"], 0.9),
-            ("chop", ["whole"], ["chopped"], 0.3),
-            ("mince", ["chopped"], ["diced"], 0.4),
-            ("grate", ["whole"], ["diced"], 0.7),
-        ],
-        ["whole"],
-    )
+    graph = graph_of([*ONION_ROWS, ("grate", ["whole"], ["diced"], 0.7)], ["whole"])
     result = retrieve_k_cheapest_trees(graph, "diced", 10)
     assert [t.cost for t in result.trees] == pytest.approx([0.7, 0.7, 0.9])
     assert len({frozenset(t.units) for t in result.trees}) == 3
@@ -207,12 +200,7 @@ def test_k_cheapest_are_distinct_minimal_and_ordered() -> None:
 
 
 def test_greedy_baseline_takes_the_first_producer() -> None:
-    rows = [
-        ("dice", ["whole"], ["diced"], 0.9),
-        ("chop", ["whole"], ["chopped"], 0.3),
-        ("mince", ["chopped"], ["diced"], 0.4),
-    ]
-    greedy = retrieve_greedy_tree(graph_of(rows, ["whole"]), "diced")
+    greedy = retrieve_greedy_tree(graph_of(ONION_ROWS, ["whole"]), "diced")
     assert motions(greedy.tree) == ["dice"] and greedy.method == "greedy"
 
 

@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 from examples import CUCUMBER_SALAD, SLICED_TOMATO
-from foonplan.names import NameNormaliser, Vocabulary
+from foonplan.names import NameNormaliser, Vocabulary, state_key
 from foonplan.validate import TransitionModel, ValidationContext
-from foonplan.validate.transitions import state_key
 
 UTENSILS = frozenset({"knife", "bowl", "cutting board", "spoon", "bottle", "glass", "blender"})
 

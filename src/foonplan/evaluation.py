@@ -85,7 +85,7 @@ def evaluate_cost_optimization(
                 dish=result.dish.label,
                 units=tuple(s.units for s in result.samples),
                 rejected=tuple(by_sample[s.name] for s in result.samples),
-                rejected_by_code=dict(Counter(code for r in result.mini.rejected for code in r.codes)),
+                rejected_by_code=result.mini.rejected_by_code(),
                 mini_units=len(result.mini.foon),
                 costs={i: rounded(result.tree_cost(i)) for i in range(1, 8)},
                 best_of_k={k: rounded(result.best_of(k)) for k in K_VALUES},

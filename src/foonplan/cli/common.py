@@ -12,8 +12,9 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
+from foonplan.errors import DataNotFoundError
 from foonplan.formats import encode_object, encode_unit
-from foonplan.kb import KnowledgeBase
+from foonplan.kb import KnowledgeBase, load_knowledge_base
 from foonplan.model import ObjectNode, TaskTree
 from foonplan.names import AliasTable, load_alias_file
 from foonplan.search import ROBOT_PROFILES, CostModel, load_cost_model, robot_profile
@@ -36,15 +37,29 @@ AliasesOption = Annotated[
 ]
 
 
-def cost_model_from_options(kb: KnowledgeBase, costs_file: Path | None, robot: str | None) -> CostModel:
-    """--costs FILE, --robot NAME, or the knowledge base's motion costs."""
+def chosen_cost_model(costs_file: Path | None, robot: str | None) -> CostModel | None:
+    """The cost model --costs FILE or --robot NAME asks for; None when neither is given."""
     if costs_file is not None and robot is not None:
         raise typer.BadParameter("give --costs or --robot, not both", param_hint="--robot")
     if costs_file is not None:
         return load_cost_model(costs_file)
     if robot is not None:
         return robot_profile(robot)
-    return CostModel(kb.motion_costs, name="motion_cost.json")
+    return None
+
+
+def cost_model_from_options(kb: KnowledgeBase, costs_file: Path | None, robot: str | None) -> CostModel:
+    """--costs FILE, --robot NAME, or the knowledge base's motion costs."""
+    return chosen_cost_model(costs_file, robot) or CostModel(kb.motion_costs, name="motion_cost.json")
+
+
+def utensils_if_any(data: Path | None, without: str) -> frozenset[str]:
+    """The knowledge base's utensils; with no data, none, after a warning that says what that means."""
+    try:
+        return load_knowledge_base(data).utensils
+    except DataNotFoundError as error:
+        errors.print(f"[yellow]no FOON data, so no utensil list: {without}[/] ({escape(str(error))})")
+        return frozenset()
 
 
 def aliases_from_option(path: Path | None) -> AliasTable | None:

@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from typing import Annotated
 
-import platformdirs
 import typer
 from rich.markup import escape
 
@@ -23,16 +21,11 @@ from foonplan.cli.common import (
     print_json,
 )
 from foonplan.demo import run_demo
-from foonplan.kb import load_knowledge_base
+from foonplan.kb import default_cache_dir, load_knowledge_base
 from foonplan.llm import TREE_STYLES, DishSpec, LLMSettings, OpenAIChatClient
 from foonplan.pipeline import generate as run_generate
 from foonplan.pipeline import generate_report_json, generate_report_markdown, write_generate_run
 from foonplan.search import load_kitchen
-
-
-def _default_llm_cache() -> Path:
-    base = os.environ.get("FOONPLAN_CACHE_DIR") or platformdirs.user_cache_dir("foonplan")
-    return Path(base) / "llm"
 
 
 def _style(value: str) -> str:
@@ -85,7 +78,7 @@ def generate(
         base_url=base_url,
         timeout=timeout,
         max_retries=max_retries,
-        cache_dir=None if no_cache else (cache_dir or _default_llm_cache()),
+        cache_dir=None if no_cache else (cache_dir or default_cache_dir() / "llm"),
     )
     client = OpenAIChatClient(settings)
     kitchen = load_kitchen(kitchen_file, utensils=kb.utensils) if kitchen_file is not None else None

@@ -19,10 +19,9 @@ from foonplan.cli.common import (
     aliases_from_option,
     console,
     cost_model_from_options,
-    errors,
     print_json,
+    utensils_if_any,
 )
-from foonplan.errors import DataNotFoundError
 from foonplan.evaluation import (
     ALTERNATIVES,
     evaluate_cost_optimization,
@@ -33,7 +32,7 @@ from foonplan.formats import read_tree, read_tree_lenient, write_tree
 from foonplan.kb import load_knowledge_base
 from foonplan.merge import DROP_PREFIXES, PAPER_DROP_PREFIXES, Sample, build_mini_foon
 from foonplan.pipeline import replay_recorded, result_to_json, result_to_markdown, write_run
-from foonplan.pipeline.report import K_VALUES
+from foonplan.pipeline.report import K_VALUES, shown_cost
 from foonplan.progress import draw_progress_lines, progress_lines, progress_lines_to_json, progress_lines_to_text
 from foonplan.search import GoalPattern, load_kitchen
 from foonplan.validate import ValidationContext, validate_answer
@@ -114,7 +113,7 @@ def merge(
                 "sample": r.sample,
                 "unit": r.unit_index,
                 "codes": list(r.codes),
-                "reasons": [f.message for f in r.findings if f.is_error],
+                "reasons": list(r.reasons),
             }
             for r in mini.rejected
         ],
@@ -125,7 +124,7 @@ def merge(
         return
     console.print(f"mini-FOON: {len(mini.foon)} units from {mini.read_units} read in {len(trees)} trees → {output}")
     for r in mini.rejected:
-        reasons = "; ".join(f.message for f in r.findings if f.is_error)
+        reasons = "; ".join(r.reasons)
         console.print(
             f"  [yellow]left out[/] {escape(r.sample)} unit {r.unit_index}: {escape(reasons)}", highlight=False
         )
@@ -167,11 +166,7 @@ def progress(
     as_json: JsonOption = False,
 ) -> None:
     """The progress lines of a task tree: per ingredient, its states, places and motions."""
-    try:
-        utensils = load_knowledge_base(data).utensils
-    except DataNotFoundError as error:
-        errors.print(f"[yellow]no FOON data, so no utensil list: every object gets a line[/] ({escape(str(error))})")
-        utensils = frozenset()
+    utensils = utensils_if_any(data, "every object gets a line")
     task = read_tree(tree)
     lines = progress_lines(task, utensils=utensils)
     for path in (png, svg):
@@ -181,10 +176,6 @@ def progress(
         print_json(progress_lines_to_json(lines))
     else:
         console.print(escape(progress_lines_to_text(lines)), highlight=False)
-
-
-def _cost(value: float | None) -> str:
-    return "—" if value is None else f"{value:.2f}"
 
 
 @eval_app.command("cost-optimization")
@@ -236,8 +227,8 @@ def cost_optimization(
             "/".join(map(str, row.units)),
             "/".join(map(str, row.rejected)),
             str(row.mini_units),
-            *[_cost(row.costs[i]) for i in range(1, 8)],
-            *[_cost(row.best_of_k[k]) for k in K_VALUES],
+            *[shown_cost(row.costs[i]) for i in range(1, 8)],
+            *[shown_cost(row.best_of_k[k]) for k in K_VALUES],
         )
     console.print(table)
     console.print(

@@ -8,10 +8,8 @@ from typing import Annotated, Any
 import typer
 from rich.markup import escape
 
-from foonplan.cli.common import DataOption, JsonOption, console, errors, print_json
-from foonplan.errors import DataNotFoundError
+from foonplan.cli.common import DataOption, JsonOption, console, print_json, utensils_if_any
 from foonplan.formats import read_tree
-from foonplan.kb import load_knowledge_base
 from foonplan.pddl import LEVELS, check_order, compile_object_level, compile_primitive_level, solve, write_pddl
 from foonplan.render import RENDERERS, render
 from foonplan.search import load_kitchen
@@ -40,11 +38,7 @@ def pddl(
     Exit status 1 when --solve finds no plan.
     """
     tree = read_tree(tree_file)
-    try:
-        utensils = load_knowledge_base(data).utensils
-    except DataNotFoundError as error:
-        errors.print(f"[yellow]no FOON data: no utensil list[/] ({escape(str(error))})")
-        utensils = frozenset()
+    utensils = utensils_if_any(data, "no object counts as a tool")
     kitchen = list(load_kitchen(kitchen_file, utensils=utensils).objects) if kitchen_file else None
     name = tree_file.stem
     if level == "object":

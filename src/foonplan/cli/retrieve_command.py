@@ -8,24 +8,31 @@ from typing import Annotated, Any
 import typer
 from rich.markup import escape
 
-from foonplan.cli.common import DataOption, JsonOption, console, print_json, tree_json, tree_table
+from foonplan.cli.common import (
+    CostsOption,
+    DataOption,
+    JsonOption,
+    RobotOption,
+    chosen_cost_model,
+    console,
+    print_json,
+    tree_json,
+    tree_table,
+)
 from foonplan.formats import encode_object, read_tree
 from foonplan.kb import load_knowledge_base
 from foonplan.model import Foon
 from foonplan.search import (
     METHODS,
-    ROBOT_PROFILES,
     CostModel,
     GoalPattern,
     Kitchen,
     Retrieval,
     compile_search_graph,
-    load_cost_model,
     load_kitchen,
     recipe_kitchen,
     retrieve_cheapest_tree,
     retrieve_k_cheapest_trees,
-    robot_profile,
 )
 
 
@@ -47,10 +54,8 @@ def retrieve(
     ] = None,
     data: DataOption = None,
     kitchen_file: Annotated[Path | None, typer.Option("--kitchen", help="JSON kitchen file.", exists=True)] = None,
-    costs_file: Annotated[
-        Path | None, typer.Option("--costs", help="JSON motion-cost file or profile.", exists=True)
-    ] = None,
-    robot: Annotated[str | None, typer.Option(help=f"A shipped robot profile: {', '.join(ROBOT_PROFILES)}.")] = None,
+    costs_file: CostsOption = None,
+    robot: RobotOption = None,
     k: Annotated[int, typer.Option("--k", min=1, help="Return the k cheapest distinct trees.")] = 1,
     method: Annotated[
         str, typer.Option(callback=_known_method, help=f"Search method: {', '.join(METHODS)}.")
@@ -64,8 +69,7 @@ def retrieve(
     every FOON recipe can be cooked (their starting objects, utensils and anything no unit makes).
     Exit status 1 when the goal cannot be made.
     """
-    if costs_file is not None and robot is not None:
-        raise typer.BadParameter("give --costs or --robot, not both", param_hint="--robot")
+    chosen_costs = chosen_cost_model(costs_file, robot)
     pattern = GoalPattern(goal, tuple(state or ()), tuple(ingredient or ()), container)
     if graph_file is not None:
         foon = Foon(read_tree(graph_file).units, name=graph_file.name)
@@ -79,10 +83,7 @@ def retrieve(
         costs = CostModel(kb.motion_costs, name="motion_cost.json")
     if kitchen_file is not None:
         kitchen = load_kitchen(kitchen_file, utensils=utensils)
-    if costs_file is not None:
-        costs = load_cost_model(costs_file)
-    elif robot is not None:
-        costs = robot_profile(robot)
+    costs = chosen_costs or costs
     graph = compile_search_graph(foon, kitchen, costs)
     if k > 1:
         if method != "cheapest":

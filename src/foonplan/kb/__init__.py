@@ -7,7 +7,14 @@ from foonplan.kb.consistency import (
     compare_subgraph_formats,
 )
 from foonplan.kb.fetch import ARCHIVE_LAYOUT, DEFAULT_ARCHIVE_URL, FetchReport, fetch_foon_data
-from foonplan.kb.layout import DATA_ENV, DataLayout, default_data_dir, how_to_get_data, resolve_data_dir
+from foonplan.kb.layout import (
+    DATA_ENV,
+    DataLayout,
+    default_cache_dir,
+    default_data_dir,
+    how_to_get_data,
+    resolve_data_dir,
+)
 from foonplan.kb.loader import (
     DishCategory,
     KnowledgeBase,
@@ -30,6 +37,7 @@ __all__ = [
     "UnitDifference",
     "compare_recipe_formats",
     "compare_subgraph_formats",
+    "default_cache_dir",
     "default_data_dir",
     "fetch_foon_data",
     "how_to_get_data",

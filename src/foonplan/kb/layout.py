@@ -61,8 +61,23 @@ class DataLayout:
         return self.root / "llm_recorded"
 
     @property
+    def recorded_recipe_prompts(self) -> Path:
+        return self.llm_recorded / "recipe_prompts.json"
+
+    @property
+    def recorded_recipe_instructions(self) -> Path:
+        return self.llm_recorded / "recipe_responses.json"
+
+    @property
     def recorded_task_trees(self) -> Path:
         return self.llm_recorded / "task_trees"
+
+    def recorded_sample_folders(self) -> list[Path]:
+        """``task_trees/1``, ``task_trees/2``…: one folder per sample, in number order."""
+        if not self.recorded_task_trees.is_dir():
+            return []
+        folders = [p for p in self.recorded_task_trees.iterdir() if p.is_dir() and p.name.isdigit()]
+        return sorted(folders, key=lambda p: int(p.name))
 
     @property
     def recipe1m_ingredients(self) -> Path:

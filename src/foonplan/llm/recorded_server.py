@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from foonplan.formats import read_json_file
 from foonplan.kb import DataLayout
 
 logger = logging.getLogger(__name__)
@@ -65,13 +66,11 @@ class RecordedAnswers:
     @classmethod
     def from_data_dir(cls, root: str | Path) -> RecordedAnswers:
         layout = DataLayout(Path(root))
-        prompts_file = layout.llm_recorded / "recipe_prompts.json"
-        responses_file = layout.llm_recorded / "recipe_responses.json"
-        prompts = json.loads(prompts_file.read_text(encoding="utf-8")) if prompts_file.is_file() else {}
-        instructions = json.loads(responses_file.read_text(encoding="utf-8")) if responses_file.is_file() else {}
+        prompts_file, responses_file = layout.recorded_recipe_prompts, layout.recorded_recipe_instructions
+        prompts = read_json_file(prompts_file) if prompts_file.is_file() else {}
+        instructions = read_json_file(responses_file) if responses_file.is_file() else {}
         trees: dict[str, list[str]] = {}
-        folders = [p for p in layout.recorded_task_trees.glob("*") if p.is_dir() and p.name.isdigit()]
-        for folder in sorted(folders, key=lambda p: int(p.name)):
+        for folder in layout.recorded_sample_folders():
             for path in sorted(folder.glob("*.json")):
                 trees.setdefault(path.stem, []).append(path.read_text(encoding="utf-8"))
         return cls(prompts, instructions, trees)

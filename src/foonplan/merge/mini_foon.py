@@ -2,14 +2,14 @@
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 from foonplan.formats import LenientRead
 from foonplan.model import Foon, FunctionalUnit, Motion, ObjectNode, Source
-from foonplan.names import NameNormaliser
+from foonplan.names import NameNormaliser, state_key
 from foonplan.validate import Finding, ValidationContext, ValidationReport, validate_answer
-from foonplan.validate.transitions import state_key
 
 #: Finding codes (by prefix) that keep a unit out of the mini-FOON: every syntax and logic error. Tree
 #: findings (order, unused outputs) do not: the mini-FOON is a graph, searched again anyway.
@@ -40,6 +40,11 @@ class RejectedUnit:
     def codes(self) -> tuple[str, ...]:
         """The codes that kept the unit out (other findings about it are in ``findings`` too)."""
         return tuple(dict.fromkeys(f.code for f in self.findings if f.is_error and f.code.startswith(self.drop)))
+
+    @property
+    def reasons(self) -> tuple[str, ...]:
+        """What is wrong with the unit, one message per error finding."""
+        return tuple(f.message for f in self.findings if f.is_error)
 
 
 def normalise_object(node: ObjectNode, names: NameNormaliser) -> ObjectNode:
@@ -81,6 +86,10 @@ class MiniFoon:
 
     def support(self, unit: FunctionalUnit) -> int:
         return self.foon.support(unit)
+
+    def rejected_by_code(self) -> dict[str, int]:
+        """How many units each finding code kept out (a unit with two codes counts for both)."""
+        return dict(Counter(code for r in self.rejected for code in r.codes))
 
     def leaves(self) -> list[ObjectNode]:
         """Objects no unit of the mini-FOON makes: what its trees start from."""

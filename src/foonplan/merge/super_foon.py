@@ -25,6 +25,7 @@ from foonplan.model import Foon, FunctionalUnit, Motion, ObjectNode, Source, Tas
 from foonplan.names import AliasTable, NameNormaliser, Vocabulary
 from foonplan.names.normalise import space_insensitive_key
 from foonplan.search.costs import motion_key
+from foonplan.validate import foon_vocabulary
 
 
 @dataclass(frozen=True)
@@ -171,10 +172,8 @@ def build_super_foon(
     """Consolidate ``mini``'s names onto ``universal``'s and merge the two graphs (provenance kept)."""
     names = normaliser or NameNormaliser()
     objects = universal.objects()
-    words = [n.label for n in objects] + [i for n in objects for i in n.ingredients] + list(utensils)
-    words += [n.container for n in objects if n.container is not None]
     consolidator = Consolidator(
-        labels=Vocabulary(words, names),
+        labels=foon_vocabulary(objects, utensils, names),
         states={s for n in objects for s in n.states},
         motions=universal.motions(),
         aliases=aliases or AliasTable(),

@@ -4,7 +4,7 @@ This package imports nothing from foonplan except :mod:`foonplan.errors`.
 """
 
 from foonplan.model.graph import Foon
-from foonplan.model.objects import ObjectKey, ObjectNode, TextState
+from foonplan.model.objects import ObjectKey, ObjectNode, TextState, describe_object
 from foonplan.model.tree import TaskTree
 from foonplan.model.units import FunctionalUnit, Motion, Source, UnitKey
 
@@ -18,4 +18,5 @@ __all__ = [
     "TaskTree",
     "TextState",
     "UnitKey",
+    "describe_object",
 ]

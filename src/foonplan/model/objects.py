@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from foonplan.errors import FoonModelError
@@ -225,14 +226,21 @@ class ObjectNode(FastPickle):
         return self._hash
 
     def __str__(self) -> str:
-        text = self.label
-        if self.states:
-            text += f" ({', '.join(self.states)})"
-        if self.ingredients:
-            text += f" {{{', '.join(self.ingredients)}}}"
-        if self.container is not None:
-            text += f" in [{self.container}]"
-        return text
+        return describe_object(self.label, self.states, self.ingredients, self.container)
+
+
+def describe_object(
+    label: str, states: Sequence[str] = (), ingredients: Sequence[str] = (), container: str | None = None
+) -> str:
+    """One line for an object (or a pattern of one): ``tomato (sliced) {salt} in [bowl]``."""
+    text = label
+    if states:
+        text += f" ({', '.join(states)})"
+    if ingredients:
+        text += f" {{{', '.join(ingredients)}}}"
+    if container is not None:
+        text += f" in [{container}]"
+    return text
 
 
 def fields_from_text_states(

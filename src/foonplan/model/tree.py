@@ -29,6 +29,8 @@ class TaskTree:
     (frozenset(), frozenset({0}))
     >>> tree.parallel_layers
     ((0,), (1,))
+    >>> tree.starting_objects == (whole,)
+    True
     """
 
     units: tuple[FunctionalUnit, ...]
@@ -77,6 +79,16 @@ class TaskTree:
     @cached_property
     def objects(self) -> frozenset[ObjectNode]:
         return frozenset(n for unit in self.units for n in (*unit.inputs, *unit.outputs))
+
+    @cached_property
+    def starting_objects(self) -> tuple[ObjectNode, ...]:
+        """Inputs that no earlier step makes, in order of first use: what the tree starts from."""
+        made: set[ObjectNode] = set()
+        found: dict[ObjectNode, None] = {}
+        for unit in self.units:
+            found.update((node, None) for node in unit.inputs if node not in made)
+            made.update(unit.outputs)
+        return tuple(found)
 
     @cached_property
     def final_outputs(self) -> tuple[ObjectNode, ...]:

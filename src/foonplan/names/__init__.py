@@ -10,6 +10,7 @@ from foonplan.names.normalise import (
     Vocabulary,
     load_alias_file,
     parse_alias_string,
+    state_key,
 )
 
-__all__ = ["AliasTable", "NameNormaliser", "Vocabulary", "load_alias_file", "parse_alias_string"]
+__all__ = ["AliasTable", "NameNormaliser", "Vocabulary", "load_alias_file", "parse_alias_string", "state_key"]

@@ -34,6 +34,17 @@ def clean_label(label: str) -> str:
     return _SPACES.sub(" ", label.replace("_", " ")).strip().lower()
 
 
+def state_key(state: str) -> str:
+    """How states compare everywhere: cleaned like labels, but never made singular.
+
+    Examples
+    --------
+    >>> state_key(" Sliced_Thin ") == state_key("sliced thin")
+    True
+    """
+    return clean_label(state)
+
+
 def space_insensitive_key(label: str) -> str:
     """A comparison key that ignores spaces and hyphens: ``cuttingboard`` = ``cutting board``.
 

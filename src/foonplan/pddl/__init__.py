@@ -7,7 +7,6 @@ from foonplan.pddl.compile import (
     compile_object_level,
     compile_primitive_level,
     facts_of,
-    leaves_of,
     unit_effects,
 )
 from foonplan.pddl.names import NameMap, sanitise
@@ -37,7 +36,6 @@ __all__ = [
     "compile_object_level",
     "compile_primitive_level",
     "facts_of",
-    "leaves_of",
     "read_pddl",
     "sanitise",
     "solve",

@@ -21,10 +21,8 @@ Primitive level (beyond the paper)
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
-from importlib import resources
 
 from unified_planning.model import Fluent, InstantaneousAction, Object, Problem
 from unified_planning.model.fnode import FNode
@@ -33,6 +31,7 @@ from unified_planning.shortcuts import BoolType, UserType, get_environment
 from foonplan.errors import PlanningError
 from foonplan.model import FunctionalUnit, ObjectNode, TaskTree
 from foonplan.pddl.names import NameMap
+from foonplan.search import motion_classes
 
 # unified-planning prints a credits banner on first use of an engine: off, libraries do not print.
 get_environment().credits_stream = None
@@ -122,20 +121,8 @@ class _Builder:
         return action
 
 
-def leaves_of(tree: TaskTree) -> list[ObjectNode]:
-    """What the tree's steps use that no earlier step makes."""
-    made: set[ObjectNode] = set()
-    found: dict[ObjectNode, None] = {}
-    for unit in tree.units:
-        for node in unit.inputs:
-            if node not in made:
-                found.setdefault(node, None)
-        made.update(unit.outputs)
-    return list(found)
-
-
 def initial_facts(tree: TaskTree, kitchen: Sequence[ObjectNode] | None) -> set[Fact]:
-    objects = list(kitchen) if kitchen is not None else leaves_of(tree)
+    objects = list(kitchen) if kitchen is not None else list(tree.starting_objects)
     return set().union(*(facts_of(n) for n in objects)) if objects else set()
 
 
@@ -186,16 +173,6 @@ def compile_object_level(
 # -- primitive level -----------------------------------------------------------------------------
 
 Step = tuple[str, dict[str, object]]  # (primitive, arguments)
-
-
-def _motion_classes() -> dict[str, str]:
-    text = resources.files("foonplan.search").joinpath("profiles/motion_classes.json").read_text(encoding="utf-8")
-    found: dict[str, str] = {}
-    for name, motions in json.loads(text).items():
-        if not name.startswith("_"):
-            for motion in motions:
-                found[motion.rstrip("*")] = name
-    return found
 
 
 def _moved(unit: FunctionalUnit, utensils: frozenset[str]) -> ObjectNode | None:
@@ -293,7 +270,7 @@ def compile_primitive_level(
         raise PlanningError(f"a robot needs at least one hand, got {hands}")
     builder = _Builder(f"{name} primitive")
     tools = frozenset(utensils)
-    classes = _motion_classes()
+    classes = motion_classes()
     problem = builder.problem
     free = Fluent("free", BoolType(), h=builder.hand)
     holding = Fluent("holding", BoolType(), h=builder.hand, x=builder.item)

@@ -7,7 +7,6 @@ printed.
 
 from __future__ import annotations
 
-import json
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -166,18 +165,16 @@ def write_generate_run(
         prompts["trees"] = _messages_text(result.trees[0].messages)
     for tree in result.trees:
         raw[tree.name.replace(" ", "-")] = tree.answer.text if tree.answer.ok else f"(failed: {tree.answer.error})"
-    written = write_run(
+    return write_run(
         result.pipeline,
         root,
         utensils=utensils,
         instructions=numbered(result.recipe.steps),
         raw_answers=raw,
         prompts=prompts,
+        report=generate_report_json(result),
+        report_markdown=generate_report_markdown(result),
     )
-    report = generate_report_json(result)
-    (root / "report.json").write_text(json.dumps(report, indent=2, default=str) + "\n", encoding="utf-8")
-    (root / "report.md").write_text(generate_report_markdown(result), encoding="utf-8")
-    return written
 
 
 def generate_report_markdown(result: GenerateResult) -> str:

@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
 from foonplan.errors import DataNotFoundError
-from foonplan.formats import parse_foon_json_string_lenient
+from foonplan.formats import parse_foon_json_string_lenient, read_json_file
 from foonplan.kb import DataLayout, KnowledgeBase
 from foonplan.merge import DROP_PREFIXES, Sample
 from foonplan.names import AliasTable
@@ -32,14 +31,7 @@ def recorded_recipe_ids(layout: DataLayout) -> list[str]:
 
 
 def load_recorded_recipe(layout: DataLayout, recipe_id: str) -> RecordedRecipe:
-    folders = (
-        sorted(
-            (p for p in layout.recorded_task_trees.iterdir() if p.is_dir() and p.name.isdigit()),
-            key=lambda p: int(p.name),
-        )
-        if layout.recorded_task_trees.is_dir()
-        else []
-    )
+    folders = layout.recorded_sample_folders()
     files = tuple(folder / f"{recipe_id}.json" for folder in folders if (folder / f"{recipe_id}.json").is_file())
     if not files:
         known = recorded_recipe_ids(layout)
@@ -48,12 +40,10 @@ def load_recorded_recipe(layout: DataLayout, recipe_id: str) -> RecordedRecipe:
             f"no recorded task trees for recipe {recipe_id!r} in {layout.recorded_task_trees}{hint}"
         )
     prompt = instructions = None
-    prompts = layout.llm_recorded / "recipe_prompts.json"
-    responses = layout.llm_recorded / "recipe_responses.json"
-    if prompts.is_file():
-        prompt = json.loads(prompts.read_text(encoding="utf-8")).get(recipe_id)
-    if responses.is_file():
-        instructions = json.loads(responses.read_text(encoding="utf-8")).get(recipe_id)
+    if layout.recorded_recipe_prompts.is_file():
+        prompt = read_json_file(layout.recorded_recipe_prompts).get(recipe_id)
+    if layout.recorded_recipe_instructions.is_file():
+        instructions = read_json_file(layout.recorded_recipe_instructions).get(recipe_id)
     return RecordedRecipe(recipe_id, prompt, instructions, files)
 
 

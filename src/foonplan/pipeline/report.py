@@ -81,7 +81,7 @@ def result_to_json(result: PipelineResult) -> dict[str, Any]:
                     {
                         "unit": r.unit_index,
                         "codes": list(r.codes),
-                        "reasons": [f.message for f in r.findings if f.is_error],
+                        "reasons": list(r.reasons),
                     }
                     for r in result.mini.rejected
                     if r.sample == s.name
@@ -94,7 +94,7 @@ def result_to_json(result: PipelineResult) -> dict[str, Any]:
             "objects": len(result.mini.foon.objects()),
             "units_read": result.mini.read_units,
             "units_rejected": len(result.mini.rejected),
-            "rejected_by_code": dict(Counter(code for r in result.mini.rejected for code in r.codes)),
+            "rejected_by_code": result.mini.rejected_by_code(),
             "support": {str(k): v for k, v in sorted(support.items())},
         },
         "tt6": _retrieval_json(result.tt6, result.dish.why_no_goal),
@@ -114,7 +114,8 @@ def result_to_json(result: PipelineResult) -> dict[str, Any]:
     }
 
 
-def _cost(value: float | None) -> str:
+def shown_cost(value: float | None) -> str:
+    """A cost for tables: two decimals, or a dash when there is no such tree."""
     return "—" if value is None else f"{value:.2f}"
 
 
@@ -132,7 +133,7 @@ def result_to_markdown(result: PipelineResult) -> str:
     ]
     for index, sample in enumerate(data["samples"], start=1):
         lines.append(
-            f"| TT{index} ({sample['name']}) | {_cost(sample['cost'])} | {sample['units']} | "
+            f"| TT{index} ({sample['name']}) | {shown_cost(sample['cost'])} | {sample['units']} | "
             f"{'yes' if sample['valid'] else 'no'} | {'yes' if sample['executable'] else 'no'} | "
             f"{len(sample['rejected'])} |"
         )
@@ -145,13 +146,14 @@ def result_to_markdown(result: PipelineResult) -> str:
                 " (units from " + ", ".join(f"{where}: {n}" for where, n in sorted(tree["units_from"].items())) + ")"
             )
         made = "yes" if tree["reachable"] else "no"
-        lines.append(f"| {which.upper()}{origin} | {_cost(tree['cost'])} | {tree['units']} | — | {made} | —{note} |")
+        cost = shown_cost(tree["cost"])
+        lines.append(f"| {which.upper()}{origin} | {cost} | {tree['units']} | — | {made} | —{note} |")
     lines += [
         "",
         "Best of the first k samples: "
-        + ", ".join(f"k={k}: {_cost(v)}" for k, v in data["best_of_k"]["all"].items())
+        + ", ".join(f"k={k}: {shown_cost(v)}" for k, v in data["best_of_k"]["all"].items())
         + "; valid samples only: "
-        + ", ".join(f"k={k}: {_cost(v)}" for k, v in data["best_of_k"]["valid"].items())
+        + ", ".join(f"k={k}: {shown_cost(v)}" for k, v in data["best_of_k"]["valid"].items())
         + ".",
         "",
         f"mini-FOON: {data['mini_foon']['units']} units from {data['mini_foon']['units_read']} read, "
@@ -197,12 +199,15 @@ def write_run(
     instructions: str | None = None,
     raw_answers: dict[str, str] | None = None,
     prompts: dict[str, str] | None = None,
+    report: dict[str, Any] | None = None,
+    report_markdown: str | None = None,
 ) -> list[Path]:
     """Write every artefact of a run into ``out``; returns the files written.
 
     ``recipe.txt``, ``prompts/``, ``raw/`` (answers as received), ``trees/tt1.json``… (as read,
     + ``.txt``), ``mini_foon.json``, ``tt6.*`` and ``tt7.*`` (JSON, FOON text, pictures),
-    ``report.json``, ``report.md`` and ``progress_tt7.txt|json|png|svg``.
+    ``report.json``, ``report.md`` and ``progress_tt7.txt|json|png|svg``. ``report`` and
+    ``report_markdown`` replace the pipeline's own reports (a ``generate`` run adds its LLM stages).
     """
     root = Path(out)
     root.mkdir(parents=True, exist_ok=True)
@@ -240,9 +245,8 @@ def write_run(
             path = root / f"progress_tt7.{suffix}"
             draw_progress_lines(lines, path, title=f"{result.name}: progress lines of TT7")
             written.append(path)
-    (root / "report.json").write_text(
-        json.dumps(result_to_json(result), indent=2, default=str) + "\n", encoding="utf-8"
-    )
-    (root / "report.md").write_text(result_to_markdown(result), encoding="utf-8")
+    report = report if report is not None else result_to_json(result)
+    (root / "report.json").write_text(json.dumps(report, indent=2, default=str) + "\n", encoding="utf-8")
+    (root / "report.md").write_text(report_markdown or result_to_markdown(result), encoding="utf-8")
     written += [root / "report.json", root / "report.md"]
     return written

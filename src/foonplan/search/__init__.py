@@ -17,6 +17,7 @@ from foonplan.search.costs import (
     CostModel,
     cost_model_from_data,
     load_cost_model,
+    motion_classes,
     robot_profile,
     uniform_costs,
 )
@@ -55,6 +56,7 @@ __all__ = [
     "load_cost_model",
     "load_kitchen",
     "match_goal_objects",
+    "motion_classes",
     "recipe_kitchen",
     "retrieve_cheapest_tree",
     "retrieve_greedy_tree",

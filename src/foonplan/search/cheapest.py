@@ -26,16 +26,15 @@ and comes with an executable order.
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass
 
 from foonplan.errors import SearchError
 from foonplan.model import ObjectNode, TaskTree
 from foonplan.search.bounds import EPS, Landmark, additive_costs, landmark_cut
-from foonplan.search.goals import GoalPattern, as_goal
+from foonplan.search.goals import GoalPattern
 from foonplan.search.graph import LocalGraph, SearchGraph
-from foonplan.search.result import Retrieval, SearchStats
-from foonplan.search.trees import goal_objects, is_minimal, make_tree, makes_goal, minimal_subset, missing_objects
+from foonplan.search.result import Retrieval
+from foonplan.search.trees import GoalSearch, is_minimal, make_tree, makes_goal, minimal_subset, missing_objects
 
 #: Default cap on branch-and-bound decisions; past it the best trees found are returned, flagged
 #: ``proven_optimal=False``.
@@ -278,27 +277,13 @@ def _retrieve(
         raise SearchError(f"k must be a positive integer, got {k!r}")
     if not isinstance(max_expansions, int) or max_expansions < 1:
         raise SearchError(f"max_expansions must be a positive integer, got {max_expansions!r}")
-    started = time.perf_counter()
-    pattern = as_goal(goal, graph.kitchen.normaliser)
-    matched = goal_objects(graph, pattern)
-    local = graph.local(matched)
-    goal_ids = [local.object_ids[node] for node in matched]
+    search_for = GoalSearch.start(graph, goal, method)
+    local = search_for.local
     dist, best = additive_costs(local)
-    reachable = sorted((g for g in goal_ids if g in dist), key=lambda g: (dist[g], g))
-
-    def stats(expansions: int) -> SearchStats:
-        return SearchStats(len(local.units), len(local.objects), expansions, time.perf_counter() - started)
-
+    reachable = sorted((g for g in search_for.goal_ids if g in dist), key=lambda g: (dist[g], g))
     if not reachable:
-        return Retrieval(
-            pattern,
-            method,
-            (),
-            tuple(matched),
-            missing=missing_objects(local, goal_ids, dist),
-            reason="no tree makes the goal from the kitchen",
-            stats=stats(0),
-        )
+        missing = missing_objects(local, search_for.goal_ids, dist)
+        return search_for.not_found("no tree makes the goal from the kitchen", 0, missing)
     seeds = [_Solution(0.0, 0.0, reachable[0], _additive_tree(local, best, reachable[0]))]
     if incumbent is not None:
         position = {p: i for i, p in enumerate(local.positions)}
@@ -319,15 +304,7 @@ def _retrieve(
         if search.exhausted:
             break
     trees = tuple(make_tree(local, minimal_subset(local, s.units, s.goal), s.goal) for s in search.solutions)
-    return Retrieval(
-        pattern,
-        method,
-        trees,
-        tuple(matched),
-        uncosted_motions=graph.uncosted_motions(u for tree in trees for u in tree.units),
-        proven_optimal=not search.exhausted,
-        stats=stats(search.expansions),
-    )
+    return search_for.found(trees, search.expansions, proven_optimal=not search.exhausted)
 
 
 def retrieve_cheapest_tree(

@@ -12,6 +12,7 @@ underscores and FOON's trailing ``*`` marker, so ``pour*`` and ``scoop and pour`
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import re
@@ -19,6 +20,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any
 
 from foonplan.errors import FoonFormatError, SearchError
@@ -110,14 +112,21 @@ def _check_cost(value: object, what: str) -> None:
         raise SearchError(f"{what} must be in [0, 1], got {value}")
 
 
-def _motion_classes() -> dict[str, str]:
+@functools.cache
+def _packaged_motion_classes() -> Mapping[str, str]:
     text = resources.files("foonplan.search").joinpath("profiles/motion_classes.json").read_text(encoding="utf-8")
     classes: dict[str, str] = {}
     for name, motions in json.loads(text).items():
         if not name.startswith("_"):
             for motion in motions:
                 classes[motion] = name
-    return classes
+    return MappingProxyType(classes)
+
+
+def motion_classes() -> Mapping[str, str]:
+    """foonplan's grouping of FOON motions by what they ask of a robot: motion → class (``transfer``,
+    ``pour``, ``mix``, ``cut``, …). Robot profiles price classes; the PDDL compiler expands them."""
+    return _packaged_motion_classes()
 
 
 def cost_model_from_data(data: Any, *, source: str = "<data>") -> CostModel:
@@ -134,7 +143,7 @@ def cost_model_from_data(data: Any, *, source: str = "<data>") -> CostModel:
             return CostModel({str(k): v for k, v in data.items()}, name=Path(source).stem)
         table: dict[str, float] = {}
         classes = data.get("classes", {})
-        known = set(_motion_classes().values())
+        known = set(motion_classes().values())
         unknown = sorted(set(classes) - known)
         if unknown:
             raise FoonFormatError(
@@ -143,7 +152,7 @@ def cost_model_from_data(data: Any, *, source: str = "<data>") -> CostModel:
                 source=source,
                 json_path="$.classes",
             )
-        for motion, motion_class in _motion_classes().items():
+        for motion, motion_class in motion_classes().items():
             if motion_class in classes:
                 table[motion] = classes[motion_class]
         table.update(data.get("costs", {}))

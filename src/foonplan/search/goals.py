@@ -6,12 +6,8 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 from foonplan.errors import GoalNotFoundError, SearchError
-from foonplan.model import ObjectNode
-from foonplan.names import NameNormaliser
-
-
-def _state_key(state: str) -> str:
-    return " ".join(state.lower().replace("_", " ").split())
+from foonplan.model import ObjectNode, describe_object
+from foonplan.names import NameNormaliser, state_key
 
 
 @dataclass(frozen=True)
@@ -53,8 +49,8 @@ class GoalPattern:
         names = self.normaliser
         if not names.same(node.label, self.label):
             return False
-        have_states = {_state_key(s) for s in node.states}
-        if any(_state_key(s) not in have_states for s in self.states):
+        have_states = {state_key(s) for s in node.states}
+        if any(state_key(s) not in have_states for s in self.states):
             return False
         if self.ingredients:
             have = [names.keys(i) for i in node.ingredients]
@@ -65,14 +61,7 @@ class GoalPattern:
         return self.container is None or (node.container is not None and names.same(node.container, self.container))
 
     def __str__(self) -> str:
-        text = self.label
-        if self.states:
-            text += f" ({', '.join(self.states)})"
-        if self.ingredients:
-            text += f" {{{', '.join(self.ingredients)}}}"
-        if self.container:
-            text += f" in [{self.container}]"
-        return text
+        return describe_object(self.label, self.states, self.ingredients, self.container or None)
 
 
 @dataclass(frozen=True)

@@ -2,15 +2,14 @@
 
 from __future__ import annotations
 
-import time
 from collections import deque
 
 from foonplan.model import ObjectNode
 from foonplan.search.bounds import additive_costs
-from foonplan.search.goals import GoalPattern, as_goal
+from foonplan.search.goals import GoalPattern
 from foonplan.search.graph import SearchGraph
-from foonplan.search.result import Retrieval, SearchStats
-from foonplan.search.trees import executable_order, goal_objects, make_tree, missing_objects
+from foonplan.search.result import Retrieval
+from foonplan.search.trees import GoalSearch, executable_order, make_tree, missing_objects
 
 
 def retrieve_greedy_tree(graph: SearchGraph, goal: GoalPattern | ObjectNode | str) -> Retrieval:
@@ -37,19 +36,13 @@ def retrieve_greedy_tree(graph: SearchGraph, goal: GoalPattern | ObjectNode | st
     >>> [unit.motion.label for unit in result.tree.units], result.cost
     (['dice'], 0.9)
     """
-    started = time.perf_counter()
-    pattern = as_goal(goal, graph.kitchen.normaliser)
-    matched = goal_objects(graph, pattern)
-    local = graph.local(matched)
-    goal_ids = [local.object_ids[node] for node in matched]
+    search_for = GoalSearch.start(graph, goal, "greedy")
+    local = search_for.local
     # Whether an object can be made at all (ignoring cost): the fixpoint of Knuth's pass.
     makeable, _ = additive_costs(local)
     expansions = 0
 
-    def stats() -> SearchStats:
-        return SearchStats(len(local.units), len(local.objects), expansions, time.perf_counter() - started)
-
-    for goal_id in goal_ids:
+    for goal_id in search_for.goal_ids:
         if goal_id not in makeable:
             continue
         choice: dict[int, int] = {}
@@ -81,19 +74,9 @@ def retrieve_greedy_tree(graph: SearchGraph, goal: GoalPattern | ObjectNode | st
         chosen = frozenset(choice.values())
         if failed or executable_order(local, chosen) is None:
             continue  # a dead end, or first choices that wait on each other: the baseline fails here
-        tree = make_tree(local, chosen, goal_id)
-        return Retrieval(
-            pattern,
-            "greedy",
-            (tree,),
-            tuple(matched),
-            uncosted_motions=graph.uncosted_motions(tree.units),
-            stats=stats(),
-        )
-    if any(g in makeable for g in goal_ids):
+        return search_for.found((make_tree(local, chosen, goal_id),), expansions)
+    if any(g in makeable for g in search_for.goal_ids):
         reason = "the first producer of some object leads to a dead end or a cycle (a tree exists: try 'cheapest')"
-        missing: tuple[ObjectNode, ...] = ()
-    else:
-        reason = "no tree makes the goal from the kitchen"
-        missing = missing_objects(local, goal_ids, makeable)
-    return Retrieval(pattern, "greedy", (), tuple(matched), missing=missing, reason=reason, stats=stats())
+        return search_for.not_found(reason, expansions)
+    missing = missing_objects(local, search_for.goal_ids, makeable)
+    return search_for.not_found("no tree makes the goal from the kitchen", expansions, missing)

@@ -134,15 +134,7 @@ def starting_objects(trees: Iterable[TaskTree]) -> tuple[ObjectNode, ...]:
     For the FOON recipes these are what each video's cook had at hand (produce in its packet, a pan on
     the stove); together they make the default kitchen of the universal FOON.
     """
-    found: dict[ObjectNode, None] = {}
-    for tree in trees:
-        made: set[ObjectNode] = set()
-        for unit in tree.units:
-            for node in unit.inputs:
-                if node not in made:
-                    found.setdefault(node, None)
-            made.update(unit.outputs)
-    return tuple(found)
+    return tuple(dict.fromkeys(node for tree in trees for node in tree.starting_objects))
 
 
 def recipe_kitchen(trees: Iterable[TaskTree], utensils: Iterable[str] = ()) -> Kitchen:

@@ -4,12 +4,15 @@ from __future__ import annotations
 
 import heapq
 import math
-from collections.abc import Iterable
+import time
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
 
 from foonplan.errors import SearchError
 from foonplan.model import ObjectNode, TaskTree
-from foonplan.search.goals import AnyOf, GoalPattern, match_goal_objects
+from foonplan.search.goals import AnyOf, GoalPattern, as_goal, match_goal_objects
 from foonplan.search.graph import LocalGraph, SearchGraph
+from foonplan.search.result import Retrieval, SearchStats
 
 
 def goal_objects(graph: SearchGraph, pattern: GoalPattern) -> list[ObjectNode]:
@@ -18,6 +21,51 @@ def goal_objects(graph: SearchGraph, pattern: GoalPattern) -> list[ObjectNode]:
     candidates = dict.fromkeys(node for label in labels for node in graph.candidates(label))
     found = [node for node in candidates if pattern.matches(node)]
     return found if found else match_goal_objects(graph.foon.objects(), pattern)  # raises, with hints
+
+
+@dataclass(frozen=True)
+class GoalSearch:
+    """Where every retrieval method starts: the goal pattern, the graph objects it matched, and the
+    local graph they depend on (with their ids in it). It also turns the method's answer into a
+    :class:`Retrieval`, timed from the start."""
+
+    graph: SearchGraph
+    method: str
+    pattern: GoalPattern
+    matched: tuple[ObjectNode, ...]
+    local: LocalGraph
+    goal_ids: tuple[int, ...]
+    started: float = field(default_factory=time.perf_counter)
+
+    @classmethod
+    def start(cls, graph: SearchGraph, goal: GoalPattern | ObjectNode | str, method: str) -> GoalSearch:
+        """Raises :class:`~foonplan.errors.GoalNotFoundError` when no graph object matches ``goal``."""
+        started = time.perf_counter()
+        pattern = as_goal(goal, graph.kitchen.normaliser)
+        matched = goal_objects(graph, pattern)
+        local = graph.local(matched)
+        goal_ids = tuple(local.object_ids[node] for node in matched)
+        return cls(graph, method, pattern, tuple(matched), local, goal_ids, started)
+
+    def stats(self, expansions: int) -> SearchStats:
+        local = self.local
+        return SearchStats(len(local.units), len(local.objects), expansions, time.perf_counter() - self.started)
+
+    def found(self, trees: tuple[TaskTree, ...], expansions: int, *, proven_optimal: bool = True) -> Retrieval:
+        return Retrieval(
+            self.pattern,
+            self.method,
+            trees,
+            self.matched,
+            uncosted_motions=self.graph.uncosted_motions(u for tree in trees for u in tree.units),
+            proven_optimal=proven_optimal,
+            stats=self.stats(expansions),
+        )
+
+    def not_found(self, reason: str, expansions: int, missing: tuple[ObjectNode, ...] = ()) -> Retrieval:
+        return Retrieval(
+            self.pattern, self.method, (), self.matched, missing=missing, reason=reason, stats=self.stats(expansions)
+        )
 
 
 def executable_order(graph: LocalGraph, units: Iterable[int]) -> list[int] | None:
@@ -128,7 +176,7 @@ def make_tree(graph: LocalGraph, units: frozenset[int], goal: int) -> TaskTree:
     )
 
 
-def missing_objects(graph: LocalGraph, goals: list[int], makeable: Iterable[int]) -> tuple[ObjectNode, ...]:
+def missing_objects(graph: LocalGraph, goals: Sequence[int], makeable: Iterable[int]) -> tuple[ObjectNode, ...]:
     """What an unreachable goal lacks: objects it depends on that are neither available nor made by any
     unit, nearest to the goal first. When every needed object has producers but none of them grounds in
     the kitchen (the producers wait on each other in cycles), the unmade objects farthest from the goal

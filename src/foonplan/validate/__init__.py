@@ -3,7 +3,13 @@
 Validation reports; it never drops anything itself (the mini-FOON decides what to keep).
 """
 
-from foonplan.validate.checks import ValidationContext, validate_answer, validate_tree, validate_unit
+from foonplan.validate.checks import (
+    ValidationContext,
+    foon_vocabulary,
+    validate_answer,
+    validate_tree,
+    validate_unit,
+)
 from foonplan.validate.findings import CODES, Finding, Severity, ValidationReport, finding_from_format_error
 from foonplan.validate.transitions import TransitionModel, same_object_pairs
 
@@ -15,6 +21,7 @@ __all__ = [
     "ValidationContext",
     "ValidationReport",
     "finding_from_format_error",
+    "foon_vocabulary",
     "same_object_pairs",
     "validate_answer",
     "validate_tree",

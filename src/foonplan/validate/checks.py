@@ -2,17 +2,17 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 
 from foonplan.formats import LenientRead
 from foonplan.kb import KnowledgeBase
 from foonplan.model import FunctionalUnit, ObjectNode, TaskTree
-from foonplan.names import NameNormaliser, Vocabulary
+from foonplan.names import NameNormaliser, Vocabulary, state_key
 from foonplan.search.costs import motion_key
 from foonplan.search.goals import GoalPattern
 from foonplan.validate.findings import Finding, ValidationReport, finding_from_format_error
-from foonplan.validate.transitions import TransitionModel, same_object_pairs, state_key
+from foonplan.validate.transitions import TransitionModel, same_object_pairs
 
 
 @dataclass(frozen=True)
@@ -31,8 +31,6 @@ class ValidationContext:
     def from_knowledge_base(cls, kb: KnowledgeBase, normaliser: NameNormaliser | None = None) -> ValidationContext:
         names = normaliser or NameNormaliser()
         objects = kb.foon.objects()
-        words = [n.label for n in objects] + [i for n in objects for i in n.ingredients] + list(kb.utensils)
-        words += [n.container for n in objects if n.container is not None]
         transitions = TransitionModel.from_foon_units(kb.foon, utensils=kb.utensils, normaliser=names).combined(
             TransitionModel.from_state_sequences(kb.transitions.physical_state)
         )
@@ -40,7 +38,7 @@ class ValidationContext:
             utensils=frozenset(names.key(u) for u in kb.utensils),
             utensil_labels=frozenset(kb.utensils),
             transitions=transitions,
-            labels=Vocabulary(words, names),
+            labels=foon_vocabulary(objects, kb.utensils, names),
             states=frozenset(state_key(s) for n in objects for s in n.states),
             motions=frozenset(motion_key(m) for m in (*kb.foon.motions(), *kb.motion_costs)),
             normaliser=names,
@@ -48,6 +46,14 @@ class ValidationContext:
 
     def is_utensil(self, node: ObjectNode) -> bool:
         return self.normaliser.key(node.label) in self.utensils
+
+
+def foon_vocabulary(objects: Sequence[ObjectNode], utensils: Iterable[str], names: NameNormaliser) -> Vocabulary:
+    """The names a FOON knows (pass its ``objects()``): their labels, their ingredients, the utensils and
+    the containers, counted with repeats (the most frequent spelling of a name is its canonical one)."""
+    words = [n.label for n in objects] + [i for n in objects for i in n.ingredients] + list(utensils)
+    words += [n.container for n in objects if n.container is not None]
+    return Vocabulary(words, names)
 
 
 def _index(unit: FunctionalUnit, position: int) -> int:

@@ -18,13 +18,9 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 from foonplan.model import FunctionalUnit, ObjectNode
-from foonplan.names import NameNormaliser
+from foonplan.names import NameNormaliser, state_key
 
 Pair = tuple[str | None, str]
-
-
-def state_key(state: str) -> str:
-    return " ".join(state.lower().replace("_", " ").split())
 
 
 @dataclass(frozen=True)
