@@ -41,3 +41,21 @@ def test_unknown_format_and_too_big(tmp_path: Path) -> None:
     ]
     with pytest.raises(FoonplanError, match="too many for one picture"):
         render(units, tmp_path / "x.png")
+
+
+def test_drawing_leaves_the_callers_matplotlib_backend_alone(tmp_path: Path) -> None:
+    import matplotlib
+
+    from foonplan.progress import draw_progress_lines, progress_lines
+
+    before = matplotlib.get_backend()
+    matplotlib.use("svg")  # a caller's choice (a notebook's inline backend, say) must survive our pictures
+    try:
+        tree = CUCUMBER_SALAD.tree()
+        render(tree, tmp_path / "tree.png")
+        draw_progress_lines(progress_lines(tree, utensils={"knife", "bowl", "cutting board"}), tmp_path / "p.png")
+        assert matplotlib.get_backend() == "svg"
+        assert (tmp_path / "tree.png").read_bytes()[:4] == b"\x89PNG"
+        assert (tmp_path / "p.png").read_bytes()[:4] == b"\x89PNG"
+    finally:
+        matplotlib.use(before)

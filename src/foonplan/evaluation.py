@@ -99,15 +99,13 @@ def evaluate_cost_optimization(
 
 def plot_cost_optimization(report: CostOptimizationReport, path: str | Path) -> None:
     """The paper's bar chart: the share of recipes where each alternative is cheaper than TT1."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from matplotlib import pyplot as plt
+    from matplotlib.figure import Figure
 
     labels = [f"best of {k}" for k in K_VALUES] + ["TT6\n(mini-FOON)", "TT7\n(super-FOON)"]
     shares = [100 * report.share(a) for a in ALTERNATIVES]
     valid = [100 * report.share_valid(k) for k in K_VALUES] + [float("nan"), float("nan")]
-    figure, axes = plt.subplots(figsize=(7, 4))
+    figure = Figure(figsize=(7, 4))
+    axes = figure.subplots()
     positions = range(len(labels))
     axes.bar([p - 0.2 for p in positions], shares, width=0.4, color="#4c72b0", label="any sample")
     axes.bar([p + 0.2 for p in positions], valid, width=0.4, color="#dd8452", label="valid samples only")
@@ -120,7 +118,6 @@ def plot_cost_optimization(report: CostOptimizationReport, path: str | Path) -> 
     axes.legend(fontsize=8)
     figure.tight_layout()
     figure.savefig(path)
-    plt.close(figure)
 
 
 @dataclass(frozen=True)

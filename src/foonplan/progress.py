@@ -276,15 +276,13 @@ def compare_progress_lines(
 def draw_progress_lines(lines: Sequence[ProgressLine], path: str | Path, *, title: str = "") -> None:
     """One row per ingredient: boxes for (state, place), arrows labelled with motions, the product at
     the end. The format follows the file's extension (``.png``, ``.svg``, ``.pdf``)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from matplotlib import pyplot as plt
+    from matplotlib.figure import Figure
     from matplotlib.patches import FancyBboxPatch
 
     rows = max(1, len(lines))
     columns = max((len(line.steps) + 1 for line in lines), default=1)
-    figure, axes = plt.subplots(figsize=(2.3 * columns + 2.2, 0.9 * rows + 0.8))
+    figure = Figure(figsize=(2.3 * columns + 2.2, 0.9 * rows + 0.8))
+    axes = figure.subplots()
     axes.set_xlim(-0.2, columns * 2.3 + 1.9)
     axes.set_ylim(-0.7, rows)
     axes.axis("off")
@@ -311,7 +309,6 @@ def draw_progress_lines(lines: Sequence[ProgressLine], path: str | Path, *, titl
         axes.set_title(title, fontsize=10)
     figure.tight_layout()
     figure.savefig(path)
-    plt.close(figure)
 
 
 def _wrap(text: str, width: int) -> str:

@@ -73,11 +73,8 @@ def _layout(
 
 def draw_task_tree(graph: TaskTree | Foon | Sequence[FunctionalUnit], path: str | Path, *, title: str = "") -> None:
     """Draw units to ``path`` (``.png``, ``.svg`` or ``.pdf``)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
     import networkx as nx
-    from matplotlib import pyplot as plt
+    from matplotlib.figure import Figure
 
     units = _units(graph)
     positions, objects, edges = _layout(units)
@@ -86,7 +83,8 @@ def draw_task_tree(graph: TaskTree | Foon | Sequence[FunctionalUnit], path: str 
     network.add_edges_from(edges)
     columns = max((x for x, _ in positions.values()), default=0) / 1.6 + 1
     rows = max((sum(1 for p in positions.values() if p[0] == x) for x, _ in positions.values()), default=1)
-    figure, axes = plt.subplots(figsize=(max(6.0, 1.45 * columns), max(3.0, 1.35 * rows + 1)))
+    figure = Figure(figsize=(max(6.0, 1.45 * columns), max(3.0, 1.35 * rows + 1)))
+    axes = figure.subplots()
     motions = [k for k in positions if k.startswith("m")]
     nodes = [k for k in positions if k.startswith("o")]
     nx.draw_networkx_edges(network, positions, ax=axes, arrows=True, arrowsize=10, edge_color="#666", node_size=2100)
@@ -121,7 +119,6 @@ def draw_task_tree(graph: TaskTree | Foon | Sequence[FunctionalUnit], path: str 
         axes.set_title(title, fontsize=10)
     figure.tight_layout()
     figure.savefig(path, dpi=150)
-    plt.close(figure)
 
 
 def _dot_text(value: str) -> str:
