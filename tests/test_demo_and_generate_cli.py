@@ -36,6 +36,22 @@ def test_demo_with_the_real_data(shared_data: DataLayout, tmp_path: Path) -> Non
     assert report["dish"]["label"] == "smoothie" and len(report["samples"]) == 5
 
 
+def test_a_failure_inside_the_demo_is_not_taken_for_missing_data(
+    shared_data: DataLayout, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # The demo falls back to its packaged data only when no data is found, never on an error of the run.
+    import foonplan.demo
+    from foonplan.errors import DataNotFoundError
+
+    def failing_generate(*args: object, **kwargs: object) -> None:
+        raise DataNotFoundError("a file the run needs is gone")
+
+    monkeypatch.setenv("FOONPLAN_DATA", str(shared_data.root))
+    monkeypatch.setattr(foonplan.demo, "generate", failing_generate)
+    with pytest.raises(DataNotFoundError, match="a file the run needs is gone"):
+        foonplan.demo.run_demo(tmp_path / "demo")
+
+
 def test_generate_cli_against_a_local_server(
     shared_data: DataLayout, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:

@@ -34,13 +34,16 @@ class DemoRun:
 
 @contextmanager
 def _data(data: Path | None) -> Iterator[tuple[Path, bool]]:
+    # Only finding the data may fall back to the demo data: an error inside the run must propagate.
     try:
-        yield resolve_data_dir(data), False
+        root = resolve_data_dir(data)
     except DataNotFoundError:
         if data is not None:
             raise  # an explicit --data that is wrong is an error, not a reason to demo something else
         with resources.as_file(resources.files("foonplan.demo_data")) as packaged:
             yield packaged, True
+        return
+    yield root, False
 
 
 def run_demo(
