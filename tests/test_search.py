@@ -166,6 +166,14 @@ def test_kitchen_rules() -> None:
     assert [n.label for n in retrieve_cheapest_tree(compile_search_graph(foon, no_bowl), goal).missing] == ["bowl"]
 
 
+def test_kitchens_goals_and_validation_spell_states_alike() -> None:
+    # 'thinly_sliced' in a kitchen file is the 'thinly sliced' of a recipe, as it is for goal patterns.
+    kitchen = Kitchen((ObjectNode("Tomatoes", ("Thinly_Sliced",)),), leaves_available=False)
+    tomato = ObjectNode("tomato", ("thinly sliced",))
+    assert kitchen.has(tomato)
+    assert GoalPattern("tomato", states=("thinly_sliced",)).matches(tomato)
+
+
 def test_missing_motion_policy_is_explicit() -> None:
     foon = Foon([FunctionalUnit((obj("a"),), Motion("juggle"), (obj("b"),))])
     priced = retrieve_cheapest_tree(compile_search_graph(foon, costs=CostModel({}, missing_cost=0.9)), "b")

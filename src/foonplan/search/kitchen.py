@@ -11,7 +11,7 @@ from foonplan.errors import FoonFormatError
 from foonplan.formats import read_json_file
 from foonplan.formats.foon_json import decode_object
 from foonplan.model import ObjectNode, TaskTree
-from foonplan.names import NameNormaliser
+from foonplan.names import NameNormaliser, state_key
 
 ObjectMatchKey = tuple[str, frozenset[str], frozenset[str], str | None]
 
@@ -19,7 +19,7 @@ ObjectMatchKey = tuple[str, frozenset[str], frozenset[str], str | None]
 def _match_key(node: ObjectNode, names: NameNormaliser) -> ObjectMatchKey:
     return (
         names.key(node.label),
-        frozenset(" ".join(s.lower().split()) for s in node.states),
+        frozenset(state_key(s) for s in node.states),
         frozenset(names.key(i) for i in node.ingredients),
         names.key(node.container) if node.container is not None else None,
     )
