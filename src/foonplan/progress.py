@@ -204,16 +204,9 @@ def progress_lines_to_text(lines: Sequence[ProgressLine]) -> str:
     """One line per ingredient: ``state @ place --motion--> state @ place ... --motion--> product``."""
     rendered = []
     for line in lines:
-        parts: list[str] = []
-        for step in line.steps:
-            if parts:
-                parts.append(f" --{parts.pop()}--> ")
-            parts.append(step.label)
-            parts.append(step.motion)
-        if parts:
-            motion = parts.pop()
-            parts.append(f" --{motion}--> {line.end_product or 'done'}")
-        rendered.append(f"{line.ingredient}: {''.join(parts)}")
+        arrows = "".join(f"{step.label} --{step.motion}--> " for step in line.steps)
+        path = arrows + (line.end_product or "done") if line.steps else ""
+        rendered.append(f"{line.ingredient}: {path}")
     return "\n".join(rendered)
 
 

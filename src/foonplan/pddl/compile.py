@@ -54,10 +54,14 @@ def facts_of(node: ObjectNode) -> set[Fact]:
     return facts
 
 
+def facts_of_all(nodes: Iterable[ObjectNode]) -> set[Fact]:
+    """The facts a group of objects states together (a unit's inputs, a kitchen)."""
+    return set().union(*(facts_of(n) for n in nodes))
+
+
 def unit_effects(unit: FunctionalUnit) -> tuple[set[Fact], set[Fact]]:
     """(facts added, facts deleted) by a unit: outputs added; inputs' facts the outputs change, deleted."""
-    pre = set().union(*(facts_of(n) for n in unit.inputs))
-    post = set().union(*(facts_of(n) for n in unit.outputs))
+    pre, post = facts_of_all(unit.inputs), facts_of_all(unit.outputs)
     output_labels = {n.label for n in unit.outputs}
     deleted = {f for f in pre - post if f[1] in output_labels}
     return post, deleted
@@ -122,8 +126,7 @@ class _Builder:
 
 
 def initial_facts(tree: TaskTree, kitchen: Sequence[ObjectNode] | None) -> set[Fact]:
-    objects = list(kitchen) if kitchen is not None else list(tree.starting_objects)
-    return set().union(*(facts_of(n) for n in objects)) if objects else set()
+    return facts_of_all(kitchen if kitchen is not None else tree.starting_objects)
 
 
 def goal_facts(tree: TaskTree, goal: ObjectNode | None) -> set[Fact]:
@@ -146,7 +149,7 @@ def compile_object_level(
     unit_of_action: dict[str, int] = {}
     for index, unit in enumerate(tree.units):
         action = builder.action(f"u{index:03d} {unit.motion.label}")
-        for fact in sorted(set().union(*(facts_of(n) for n in unit.inputs))):
+        for fact in sorted(facts_of_all(unit.inputs)):
             action.add_precondition(builder.fact(fact))
         added, deleted = unit_effects(unit)
         for fact in sorted(deleted):
@@ -171,8 +174,6 @@ def compile_object_level(
 
 
 # -- primitive level -----------------------------------------------------------------------------
-
-Step = tuple[str, dict[str, object]]  # (primitive, arguments)
 
 
 def _moved(unit: FunctionalUnit, utensils: frozenset[str]) -> ObjectNode | None:
@@ -236,7 +237,7 @@ class _Chain:
         action = builder.action(f"u{self.index:03d} {primitive} {unit.motion.label}{suffix}")
         self.unit_of_action[action.name] = self.index
         if step == 0:
-            for fact in sorted(set().union(*(facts_of(n) for n in unit.inputs))):
+            for fact in sorted(facts_of_all(unit.inputs)):
                 action.add_precondition(builder.fact(fact))
         else:
             action.add_precondition(self.stages[step - 1])

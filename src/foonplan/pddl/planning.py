@@ -14,7 +14,7 @@ from unified_planning.plans import ActionInstance, SequentialPlan
 from unified_planning.shortcuts import OneshotPlanner, PlanValidator, get_environment
 
 from foonplan.errors import PlanningError
-from foonplan.pddl.compile import CompiledTask, Fact, facts_of, unit_effects
+from foonplan.pddl.compile import CompiledTask, Fact, facts_of_all, unit_effects
 
 logger = logging.getLogger(__name__)
 
@@ -147,7 +147,7 @@ def check_order(task: CompiledTask) -> OrderCheck:
     # Say which facts are missing, replaying the facts ourselves (the validator only names the action).
     state = set(task.initial)
     for index, unit in enumerate(task.units):
-        needed = set().union(*(facts_of(n) for n in unit.inputs))
+        needed = facts_of_all(unit.inputs)
         if not needed <= state:
             return OrderCheck(False, index, tuple(_show(f) for f in sorted(needed - state)), ())
         added, deleted = unit_effects(unit)
