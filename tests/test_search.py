@@ -17,6 +17,7 @@ from foonplan.search import (
     GoalPattern,
     GoalUnreachableError,
     Kitchen,
+    SearchGraph,
     additive_costs,
     compile_search_graph,
     landmark_cut,
@@ -258,8 +259,11 @@ def test_landmarks_bound_the_optimum() -> None:
 # -- random graphs against a brute force -------------------------------------------------------
 
 
+RandomCase = tuple[list[tuple[str, list[str], list[str], float]], list[str], str]  # rows, available, goal
+
+
 @st.composite
-def random_graphs(draw: st.DrawFn) -> tuple[list[tuple[str, list[str], list[str], float]], list[str], str]:
+def random_graphs(draw: st.DrawFn) -> RandomCase:
     names = [f"o{i}" for i in range(draw(st.integers(3, 7)))]
     rows = []
     for index in range(draw(st.integers(1, 8))):
@@ -272,16 +276,23 @@ def random_graphs(draw: st.DrawFn) -> tuple[list[tuple[str, list[str], list[str]
     return rows, available, goal
 
 
-@settings(max_examples=400, deadline=None)
-@given(random_graphs())
-def test_cheapest_equals_brute_force_and_replays(
-    case: tuple[list[tuple[str, list[str], list[str], float]], list[str], str],
-) -> None:
+def graph_and_brute_force(case: RandomCase) -> tuple[SearchGraph, str, list[float]] | None:
+    """The random case's graph, goal and every minimal tree cost by brute force; None when the goal is
+    no object of the graph."""
     rows, available, goal = case
     graph = graph_of(rows, available)
     if not graph.candidates(goal):
+        return None
+    return graph, goal, brute_force_costs(graph, goal)
+
+
+@settings(max_examples=400, deadline=None)
+@given(random_graphs())
+def test_cheapest_equals_brute_force_and_replays(case: RandomCase) -> None:
+    known = graph_and_brute_force(case)
+    if known is None:
         return
-    expected = brute_force_costs(graph, goal)
+    graph, goal, expected = known
     result = retrieve_cheapest_tree(graph, goal)
     if not expected:
         assert not result.reachable and result.missing
@@ -297,14 +308,11 @@ def test_cheapest_equals_brute_force_and_replays(
 
 @settings(max_examples=200, deadline=None)
 @given(random_graphs(), st.integers(1, 6))
-def test_k_cheapest_equal_brute_force(
-    case: tuple[list[tuple[str, list[str], list[str], float]], list[str], str], k: int
-) -> None:
-    rows, available, goal = case
-    graph = graph_of(rows, available)
-    if not graph.candidates(goal):
+def test_k_cheapest_equal_brute_force(case: RandomCase, k: int) -> None:
+    known = graph_and_brute_force(case)
+    if known is None:
         return
-    expected = brute_force_costs(graph, goal)
+    graph, goal, expected = known
     result = retrieve_k_cheapest_trees(graph, goal, k)
     assert [t.cost for t in result.trees] == pytest.approx(expected[:k], abs=1e-9)
     assert len({frozenset(t.units) for t in result.trees}) == len(result.trees)
@@ -314,18 +322,13 @@ def test_k_cheapest_equal_brute_force(
 
 @settings(max_examples=300, deadline=None)
 @given(random_graphs())
-def test_landmarks_are_admissible_and_the_search_with_them_is_exact(
-    case: tuple[list[tuple[str, list[str], list[str], float]], list[str], str],
-) -> None:
+def test_landmarks_are_admissible_and_the_search_with_them_is_exact(case: RandomCase) -> None:
     import foonplan.search.cheapest as cheapest
 
-    rows, available, goal = case
-    graph = graph_of(rows, available)
-    if not graph.candidates(goal):
+    known = graph_and_brute_force(case)
+    if known is None or not known[2]:
         return
-    expected = brute_force_costs(graph, goal)
-    if not expected:
-        return
+    graph, goal, expected = known
     local = graph.local([obj(goal)])
     assert math.fsum(c for _, c in landmark_cut(local, local.object_ids[obj(goal)])) <= expected[0] + 1e-9
     quick = cheapest.QUICK_EXPANSIONS
