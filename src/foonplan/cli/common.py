@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import sys
+from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -35,6 +36,18 @@ AliasesOption = Annotated[
     Path | None,
     typer.Option("--aliases", help="Alias file for name consolidation (alias<TAB>name lines, or JSON).", exists=True),
 ]
+
+
+def one_of(choices: Iterable[str]) -> Callable[[str], str]:
+    """A typer callback that refuses a value not among ``choices`` (a registry's names), listing them."""
+    names = tuple(choices)
+
+    def check(value: str) -> str:
+        if value not in names:
+            raise typer.BadParameter(f"{value!r} is not one of {', '.join(names)}")
+        return value
+
+    return check
 
 
 def chosen_cost_model(costs_file: Path | None, robot: str | None) -> CostModel | None:

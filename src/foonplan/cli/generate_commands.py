@@ -18,6 +18,7 @@ from foonplan.cli.common import (
     console,
     cost_model_from_options,
     errors,
+    one_of,
     print_json,
 )
 from foonplan.demo import run_demo
@@ -26,12 +27,6 @@ from foonplan.llm import TREE_STYLES, DishSpec, LLMSettings, OpenAIChatClient
 from foonplan.pipeline import generate as run_generate
 from foonplan.pipeline import generate_report_json, generate_report_markdown, write_generate_run
 from foonplan.search import load_kitchen
-
-
-def _style(value: str) -> str:
-    if value not in TREE_STYLES:
-        raise typer.BadParameter(f"{value!r} is not one of {', '.join(TREE_STYLES)}")
-    return value
 
 
 def generate(
@@ -49,7 +44,7 @@ def generate(
         str | None, typer.Option(help="OpenAI-compatible API (default: $FOONPLAN_LLM_BASE_URL, else OpenAI).")
     ] = None,
     style: Annotated[
-        str, typer.Option(callback=_style, help=f"Task-tree prompt: {', '.join(TREE_STYLES)}.")
+        str, typer.Option(callback=one_of(TREE_STYLES), help=f"Task-tree prompt: {', '.join(TREE_STYLES)}.")
     ] = "few-shot",
     kitchen_file: Annotated[
         Path | None, typer.Option("--kitchen", help="Kitchen file (its objects go into the prompt).", exists=True)

@@ -8,17 +8,11 @@ from typing import Annotated, Any
 import typer
 from rich.markup import escape
 
-from foonplan.cli.common import DataOption, JsonOption, console, print_json, utensils_if_any
+from foonplan.cli.common import DataOption, JsonOption, console, one_of, print_json, utensils_if_any
 from foonplan.formats import read_tree
 from foonplan.pddl import LEVELS, check_order, compile_object_level, compile_primitive_level, solve, write_pddl
 from foonplan.render import RENDERERS, render
 from foonplan.search import load_kitchen
-
-
-def _level(value: str) -> str:
-    if value not in LEVELS:
-        raise typer.BadParameter(f"{value!r} is not one of {', '.join(LEVELS)}")
-    return value
 
 
 def pddl(
@@ -26,7 +20,9 @@ def pddl(
     kitchen_file: Annotated[
         Path | None, typer.Option("--kitchen", help="Initial state (default: the tree's leaves).", exists=True)
     ] = None,
-    level: Annotated[str, typer.Option(callback=_level, help=f"Compilation level: {', '.join(LEVELS)}.")] = "object",
+    level: Annotated[
+        str, typer.Option(callback=one_of(LEVELS), help=f"Compilation level: {', '.join(LEVELS)}.")
+    ] = "object",
     hands: Annotated[int, typer.Option(min=1, help="Robot hands (primitive level).")] = 2,
     out: Annotated[Path | None, typer.Option(help="Write domain.pddl and problem.pddl here.")] = None,
     do_solve: Annotated[bool, typer.Option("--solve", help="Run a planner (Fast Downward, else pyperplan).")] = False,

@@ -15,6 +15,7 @@ from foonplan.cli.common import (
     RobotOption,
     chosen_cost_model,
     console,
+    one_of,
     print_json,
     tree_json,
     tree_table,
@@ -36,12 +37,6 @@ from foonplan.search import (
 )
 
 
-def _known_method(value: str) -> str:
-    if value not in METHODS:
-        raise typer.BadParameter(f"{value!r} is not one of {', '.join(METHODS)}")
-    return value
-
-
 def retrieve(
     goal: Annotated[str, typer.Option("--goal", help="Label of the object to make (e.g. 'salad').")],
     state: Annotated[list[str] | None, typer.Option("--state", help="A state the goal must have (repeatable).")] = None,
@@ -58,7 +53,7 @@ def retrieve(
     robot: RobotOption = None,
     k: Annotated[int, typer.Option("--k", min=1, help="Return the k cheapest distinct trees.")] = 1,
     method: Annotated[
-        str, typer.Option(callback=_known_method, help=f"Search method: {', '.join(METHODS)}.")
+        str, typer.Option(callback=one_of(METHODS), help=f"Search method: {', '.join(METHODS)}.")
     ] = "cheapest",
     max_expansions: Annotated[int, typer.Option(min=1, help="Cap on search decisions.")] = 200_000,
     as_json: JsonOption = False,
