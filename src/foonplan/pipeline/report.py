@@ -7,7 +7,7 @@ from collections import Counter
 from pathlib import Path
 from typing import Any
 
-from foonplan.formats import encode_object, foon_json_to_string, foon_text_to_string
+from foonplan.formats import encode_object, write_tree
 from foonplan.model import Foon, TaskTree
 from foonplan.pipeline.core import PipelineResult
 from foonplan.progress import draw_progress_lines, progress_lines, progress_lines_to_json, progress_lines_to_text
@@ -184,11 +184,12 @@ def result_to_markdown(result: PipelineResult) -> str:
 
 
 def _write_tree(tree: TaskTree, stem: Path) -> list[Path]:
+    """The tree as FOON JSON and as FOON text, side by side."""
     stem.parent.mkdir(parents=True, exist_ok=True)
-    json_path, text_path = stem.with_suffix(".json"), stem.with_suffix(".txt")
-    json_path.write_text(foon_json_to_string(tree), encoding="utf-8")
-    text_path.write_text(foon_text_to_string(tree), encoding="utf-8")
-    return [json_path, text_path]
+    paths = [stem.with_suffix(".json"), stem.with_suffix(".txt")]
+    for path in paths:
+        write_tree(tree, path)
+    return paths
 
 
 def write_run(
@@ -223,7 +224,7 @@ def write_run(
             written.append(path)
     for index, sample in enumerate(result.samples, start=1):
         written += _write_tree(sample.tree, root / "trees" / f"tt{index}")
-    (root / "mini_foon.json").write_text(foon_json_to_string(result.mini.foon), encoding="utf-8")
+    write_tree(result.mini.foon, root / "mini_foon.json")
     written.append(root / "mini_foon.json")
     for which, retrieval in (("tt6", result.tt6), ("tt7", result.tt7)):
         if retrieval is not None and retrieval.reachable:
